@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "config_options.hpp"
+#include "eval_fusion.hpp"
 #include "lidarclust/eval/dataset.hpp"
 #include "lidarclust/eval/evaluate.hpp"
 #include "lidarclust/eval/report_json.hpp"
@@ -35,6 +36,7 @@ struct EvalOptions {
   std::string frames = "all";
   std::string json;
   bool per_frame = false;
+  FusionEvalOptions fusion;
 };
 
 /// The CPU's model name (Linux /proc/cpuinfo), for the runtime figures of METRICS.md 5.
@@ -246,8 +248,17 @@ void AddEvalCommand(CLI::App& app) {
       "  lidarclust eval ../shared/data/kitti_object --pred out/open3d --method ground-truth "
       "--frames 0-19 --json eval.json\n"
       "  lidarclust eval ../shared/data/kitti_object --method default --config mine.yaml "
-      "--no-indices --threads 1");
-  sub->callback([o] { RunEval(*o); });
+      "--no-indices --threads 1\n"
+      "  lidarclust eval ../shared/data/kitti_object --fusion --oracle --detector "
+      "../shared/data/models/yolox_nano/yolox_nano.onnx --frames 0-19");
+  AddFusionEvalOptions(*sub, o->fusion);
+  sub->callback([o] {
+    if (o->fusion.enabled) {
+      RunFusionEval(o->dataset, o->frames, o->json, o->per_frame, o->threads, o->fusion);
+    } else {
+      RunEval(*o);
+    }
+  });
 }
 
 }  // namespace lidarclust::cli

@@ -23,6 +23,8 @@ Command AddMetricsCommand(CLI::App& app);
 Command AddConfigCommand(CLI::App& app);
 /// `lidarclust calibrate`: camera intrinsics (chessboards) and LiDAR-camera extrinsic refinement.
 Command AddCalibrateCommand(CLI::App& app);
+/// `lidarclust fuse`: one 3D cluster per 2D detection of a camera image (issue 5).
+Command AddFuseCommand(CLI::App& app);
 /// `lidarclust eval`: scores methods on a dataset with the protocol of ../shared/METRICS.md.
 void AddEvalCommand(CLI::App& app);
 /// `lidarclust batch`: the pipeline on every scan of a folder, resumable, in shards.

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   std::vector<Command> commands = {
       lidarclust::cli::AddRunCommand(app),       lidarclust::cli::AddMetricsCommand(app),
       lidarclust::cli::AddConfigCommand(app),    lidarclust::cli::AddBatchCommand(app),
-      lidarclust::cli::AddCalibrateCommand(app),
+      lidarclust::cli::AddCalibrateCommand(app), lidarclust::cli::AddFuseCommand(app),
   };
   // Commands that run from their CLI11 callback, inside parse().
   lidarclust::cli::AddEvalCommand(app);
