@@ -25,6 +25,8 @@ Command AddConfigCommand(CLI::App& app);
 Command AddCalibrateCommand(CLI::App& app);
 /// `lidarclust fuse`: one 3D cluster per 2D detection of a camera image (issue 5).
 Command AddFuseCommand(CLI::App& app);
+/// `lidarclust view`: one self-contained HTML file with an interactive 3D view of a scan.
+Command AddViewCommand(CLI::App& app);
 /// `lidarclust eval`: scores methods on a dataset with the protocol of ../shared/METRICS.md.
 void AddEvalCommand(CLI::App& app);
 /// `lidarclust batch`: the pipeline on every scan of a folder, resumable, in shards.
