@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
   for (const auto& ref : refs) {
     const eval::LoadedFrame frame = eval::LoadFrame(ref);
     const auto& truth = *frame.boxes;
-    const auto projection = fusion::KittiImage2Projection(truth.calib, truth.image_size);
+    const auto camera = fusion::CameraFromKittiObject(truth.calib, truth.image_size);
     std::vector<std::pair<std::string, std::vector<fusion::Detection>>> sources = {
         {"oracle", fusion::DetectionsFromKittiLabels(truth.objects)}};
     if (detector) {
@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
       for (int r = 0; r < repeats; ++r) {
         fusion::FusionParams params;
         const fusion::FrustumScene scene =
-            fusion::PrepareFrustums(frame.scan.cloud, dets, projection, params);
+            fusion::PrepareFrustums(frame.scan.cloud, dets, camera, params);
         for (const auto& s : scene.stages) {
           Add(table, order, {name, "-", s.name}, s.ms, s.cpu_ms, static_cast<double>(s.points_out));
         }

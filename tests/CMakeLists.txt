@@ -38,3 +38,6 @@ if(TARGET test_fusion)
 endif()
 lidarclust_add_test_program(viz lidarclust_viz)
 lidarclust_add_test_program(cli lidarclust_io)
+if(TARGET test_cli)  # the camera-YAML test writes a camera of the fusion layer
+  target_link_libraries(test_cli PRIVATE lidarclust_fusion)
+endif()

@@ -4,15 +4,18 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
+#include <filesystem>
 #include <memory>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands.hpp"
 #include "config_options.hpp"
+#include "lidarclust/fusion/camera_model.hpp"
 #include "lidarclust/fusion/detection_files.hpp"
 #include "lidarclust/fusion/detector.hpp"
 #include "lidarclust/fusion/fusion_outputs.hpp"
+#include "lidarclust/io/camera_yaml.hpp"
 #include "lidarclust/io/cloud_file.hpp"
 #include "lidarclust/io/kitti_object.hpp"
 
@@ -63,6 +66,23 @@ std::vector<fusion::Detection> Detections(const FuseOptions& o, const cv::Mat& i
   return d;
 }
 
+/// The camera of `path`: lidarclust's camera YAML (.yaml / .yml; its image size must be the
+/// image's) or a KITTI object calib (image_2: P2, R0_rect, Tr_velo_to_cam).
+fusion::CameraModel ReadCamera(const std::string& path, io::ImageSize image_size) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".yaml" || ext == ".yml") {
+    fusion::CameraModel camera = fusion::CameraFromYaml(io::ReadCameraYaml(path));
+    if (camera.image_size.width != image_size.width ||
+        camera.image_size.height != image_size.height) {
+      throw std::runtime_error(fmt::format("{}: image_size {}x{} is not the image's {}x{}", path,
+                                           camera.image_size.width, camera.image_size.height,
+                                           image_size.width, image_size.height));
+    }
+    return camera;
+  }
+  return fusion::CameraFromKittiObject(io::ReadKittiObjectCalib(path), image_size);
+}
+
 void PrintObjects(const std::string& frame, std::size_t points, const fusion::FusionResult& r,
                   double detector_ms) {
   fmt::print("{}: {} points, {} detections\n\n", frame, points, r.objects.size());
@@ -100,21 +120,18 @@ int Fuse(const FuseOptions& o) {
     cv::setNumThreads(o.threads);
   }
   const io::LoadedCloud loaded = io::ReadCloud(o.scan);
-  const io::KittiObjectCalib calib = io::ReadKittiObjectCalib(o.calib);
   const cv::Mat image = cv::imread(o.image, cv::IMREAD_COLOR);
   if (image.empty()) throw std::runtime_error(o.image + ": cannot read the image");
+  const fusion::CameraModel camera = ReadCamera(o.calib, {image.cols, image.rows});
   double detector_ms = 0.0;
   const std::vector<fusion::Detection> detections = Detections(o, image, detector_ms);
   fusion::FusionParams params;
   params.method = fusion::ParseFusionMethod(o.method);
   params.ground = ParseGround(o.ground);
   params.frustum.shrink_x = params.frustum.shrink_y = o.shrink;
-  const fusion::ImageProjection projection =
-      fusion::KittiImage2Projection(calib, {image.cols, image.rows});
-  const fusion::FusionResult result =
-      fusion::RunFusion(loaded.cloud, detections, projection, params);
+  const fusion::FusionResult result = fusion::RunFusion(loaded.cloud, detections, camera, params);
   const std::string frame = std::filesystem::path(o.scan).stem().string();
-  const auto written = fusion::WriteFusionOutputs(o.out, frame, loaded, result, calib.T_cam_velo());
+  const auto written = fusion::WriteFusionOutputs(o.out, frame, loaded, result, camera.T_cam_lidar);
   if (!o.quiet) {
     PrintObjects(frame, loaded.cloud.size(), result, detector_ms);
     fmt::print("wrote {} files to {}/\n", written.size(), o.out);
@@ -129,7 +146,9 @@ Command AddFuseCommand(CLI::App& app) {
   CLI::App* fuse = app.add_subcommand("fuse", "One 3D cluster per 2D detection of a camera image");
   fuse->add_option("scan", o->scan, "Scan file (.bin, .pcd, .ply)")->required();
   fuse->add_option("image", o->image, "Camera image (image_2 .png)")->required();
-  fuse->add_option("calib", o->calib, "KITTI object calib .txt (P2, R0_rect, Tr_velo_to_cam)")
+  fuse->add_option("calib", o->calib,
+                   "KITTI object calib .txt (P2, R0_rect, Tr_velo_to_cam) or camera .yaml "
+                   "(as `lidarclust calibrate` writes; distortion applied)")
       ->required();
   auto* det = fuse->add_option("--detector", o->detector, "ONNX detector model (YOLOX, YOLOv5)");
   auto* file = fuse->add_option("--detections", o->detections,
@@ -163,6 +182,7 @@ Command AddFuseCommand(CLI::App& app) {
       "      --detector ../shared/data/models/yolox_nano/yolox_nano.onnx --out fused\n"
       "  lidarclust fuse ... --oracle $D/label_2/000008.txt      # label_2 boxes as detections\n"
       "  lidarclust fuse ... --detections boxes.json             # any detector's output\n"
+      "  lidarclust fuse scan.pcd frame.png camera.yaml --detections boxes.csv  # own camera\n"
       "Detections files: JSON {\"detections\": [{\"box\": [left, top, right, bottom],\n"
       "  \"class\": \"car\", \"score\": 0.9, \"class_id\": 2}]} (pixels; score and class_id\n"
       "  optional), or CSV with a header naming left,top,right,bottom,class[,score,class_id].\n"

@@ -177,8 +177,7 @@ int RunFusionEval(const std::string& dataset_dir, const std::string& frame_list,
     if (ref.label_2.empty()) continue;
     const eval::LoadedFrame frame = eval::LoadFrame(ref);
     const eval::KittiObjectTruth& truth = *frame.boxes;
-    const fusion::ImageProjection projection =
-        fusion::KittiImage2Projection(truth.calib, truth.image_size);
+    const fusion::CameraModel camera = fusion::CameraFromKittiObject(truth.calib, truth.image_size);
     for (std::size_t s = 0; s < sources.size(); ++s) {
       std::vector<fusion::Detection> detections;
       std::optional<double> detector_ms;
@@ -201,7 +200,7 @@ int RunFusionEval(const std::string& dataset_dir, const std::string& frame_list,
         scored.push_back({d.box, eval::KittiClassOfDetectorClass(d.class_name)});
       }
       const fusion::FrustumScene scene =
-          fusion::PrepareFrustums(frame.scan.cloud, detections, projection, params);
+          fusion::PrepareFrustums(frame.scan.cloud, detections, camera, params);
       for (Row& row : rows) {
         if (row.source != sources[s]) continue;
         fusion::FusionParams p = params;

@@ -12,7 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lidarclust/fusion/camera_model.hpp"
 #include "lidarclust/io/atomic_file.hpp"
+#include "lidarclust/io/camera_yaml.hpp"
 #include "lidarclust/io/kitti_bin.hpp"
 #include "lidarclust/io/pred.hpp"
 #include "test_paths.hpp"
@@ -100,6 +102,40 @@ TEST(FuseCli, RealDetectorPrintsTheCarsItFound) {
   const auto objects = nlohmann::json::parse(io::ReadWholeFile(out / "objects.json"));
   EXPECT_GE(objects["objects"].size(), 6U);
   fs::remove_all(out);
+}
+
+TEST(FuseCli, CameraYamlGivesTheSameObjectsAsTheKittiCalib) {
+  // The camera of calib/000008.txt written as lidarclust's camera YAML: the same projection, so
+  // the same objects and labels; a YAML of another image size is refused.
+  const fs::path out_kitti = TempDir("yaml_kitti");
+  const fs::path out_yaml = TempDir("yaml_yaml");
+  const fs::path yaml = TempDir("yaml_file").string() + ".yaml";
+  const std::string oracle = " --oracle " + (Kitti() / "label_2" / "000008.txt").string();
+  const auto calib = io::ReadKittiObjectCalib(Kitti() / "calib" / "000008.txt");
+  io::WriteCameraYaml(yaml,
+                      fusion::CameraToYaml(fusion::CameraFromKittiObject(calib, {1242, 375})));
+  const std::string scan_image = (Kitti() / "velodyne" / "000008.bin").string() + " " +
+                                 (Kitti() / "image_2" / "000008.png").string() + " ";
+  const Output a = RunCli("fuse " + Frame8() + oracle + " --out " + out_kitti.string());
+  const Output b =
+      RunCli("fuse " + scan_image + yaml.string() + oracle + " --out " + out_yaml.string());
+  ASSERT_EQ(a.exit_code, 0) << a.text;
+  ASSERT_EQ(b.exit_code, 0) << b.text;
+  EXPECT_EQ(io::ReadWholeFile(out_kitti / "000008.pred"),
+            io::ReadWholeFile(out_yaml / "000008.pred"));
+  EXPECT_EQ(io::ReadWholeFile(out_kitti / "000008.txt"),
+            io::ReadWholeFile(out_yaml / "000008.txt"));
+  io::WriteCameraYaml(yaml, fusion::CameraToYaml(fusion::CameraFromKittiObject(calib, {640, 480})));
+  const fs::path out_bad = TempDir("yaml_bad");
+  const Output c =
+      RunCli("fuse " + scan_image + yaml.string() + oracle + " --out " + out_bad.string());
+  EXPECT_EQ(c.exit_code, 1);
+  EXPECT_NE(c.text.find("image_size 640x480 is not the image's 1242x375"), std::string::npos)
+      << c.text;
+  EXPECT_FALSE(fs::exists(out_bad));
+  fs::remove_all(out_kitti);
+  fs::remove_all(out_yaml);
+  fs::remove(yaml);
 }
 
 TEST(FuseCli, BadInputIsOneLineAndExitOne) {

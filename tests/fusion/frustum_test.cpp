@@ -19,14 +19,14 @@ std::filesystem::path KittiDir() { return lidarclust::testing::SharedDataDir() /
 
 TEST(Frustum, KittiProjectionIsP2TimesR0TimesTr) {
   const auto calib = io::ReadKittiObjectCalib(KittiDir() / "calib" / "000008.txt");
-  const ImageProjection p = KittiImage2Projection(calib, {1242, 375});
+  const CameraModel p = CameraFromKittiObject(calib, {1242, 375});
   // By hand, step by step, for a point 10 m ahead and 2 m to the left of the sensor.
   const Eigen::Vector3d velo(10.0, 2.0, -0.5);
   const Eigen::Vector3d cam0 =
       calib.Tr_velo_to_cam.leftCols<3>() * velo + calib.Tr_velo_to_cam.col(3);
   const Eigen::Vector3d rect = calib.R0_rect * cam0;
   const Eigen::Vector3d uvw = calib.P2.leftCols<3>() * rect + calib.P2.col(3);
-  const Eigen::Vector3d mine = p.P_image_sensor * velo.homogeneous();
+  const Eigen::Vector3d mine = p.LidarToPixel() * velo.homogeneous();
   EXPECT_NEAR((mine - uvw).norm(), 0.0, 1e-9);
   // The point is left of the image centre, below the horizon, about 10 m deep.
   EXPECT_LT(uvw.x() / uvw.z(), calib.P2(0, 2));
@@ -37,7 +37,7 @@ TEST(Frustum, KittiProjectionIsP2TimesR0TimesTr) {
 TEST(Frustum, MembershipMatchesBruteForceOnARealScan) {
   const auto calib = io::ReadKittiObjectCalib(KittiDir() / "calib" / "000008.txt");
   const PointCloud cloud = io::ReadKittiBin(KittiDir() / "velodyne" / "000008.bin").cloud;
-  const ImageProjection p = KittiImage2Projection(calib, {1242, 375});
+  const CameraModel p = CameraFromKittiObject(calib, {1242, 375});
   const std::vector<Eigen::Vector4f> boxes = {
       {334.85F, 178.94F, 624.50F, 372.04F},
       {597.59F, 176.18F, 720.90F, 261.14F},
@@ -49,12 +49,12 @@ TEST(Frustum, MembershipMatchesBruteForceOnARealScan) {
   std::size_t j = 0;
   std::size_t in_two = 0;
   for (std::uint32_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3d uvw = p.P_image_sensor * cloud.points[i].cast<double>().homogeneous();
+    const Eigen::Vector3d uvw = p.LidarToPixel() * cloud.points[i].cast<double>().homogeneous();
     const double u = uvw.x() / uvw.z(), v = uvw.y() / uvw.z();
     std::vector<std::uint32_t> in;
     for (std::uint32_t b = 0; b < boxes.size(); ++b) {
       const Eigen::Vector4f r = ShrinkBox(boxes[b], 0.1F, 0.0F);
-      if (uvw.z() >= 0.5 && u >= 0 && u < 1242 && v >= 0 && v < 375 && u >= r[0] - 1e-3 &&
+      if (uvw.z() >= 0.5 && u >= -0.5 && u < 1241.5 && v >= -0.5 && v < 374.5 && u >= r[0] - 1e-3 &&
           u <= r[2] + 1e-3 && v >= r[1] - 1e-3 && v <= r[3] + 1e-3) {
         in.push_back(b);
       }
@@ -88,7 +88,7 @@ TEST(Frustum, SyntheticCameraShrinkDepthAndEdgeCases) {
                   {-5, 0, 0},      // behind
                   {10, 20, 0},     // outside the image (u -100)
                   {NAN, 0, 0}};
-  const ImageProjection cam = testing::ForwardCamera();
+  const CameraModel cam = testing::ForwardCamera();
   const std::vector<Eigen::Vector4f> box = {{90, 40, 110, 60}};
   const Frustums f = ComputeFrustums(cloud, AllIndices(cloud.size()), cam, box, {});
   EXPECT_EQ(f.points, (Indices{0, 1}));
@@ -113,6 +113,23 @@ TEST(Frustum, SyntheticCameraShrinkDepthAndEdgeCases) {
   bad.min_depth_m = 0.0F;
   EXPECT_THROW((void)ComputeFrustums(cloud, {}, cam, box, bad), std::invalid_argument);
   EXPECT_THROW((void)ComputeFrustums(cloud, {99}, cam, box, {}), std::invalid_argument);
+}
+
+TEST(Frustum, DistortedCameraUsesTheDistortedPixel) {
+  // Barrel distortion (k1 = -0.5) pulls a point 10 m ahead and 3 m to the left towards the
+  // centre: x' = -0.3, r^2 = 0.09, x'' = -0.3 * (1 - 0.045) = -0.2865, so u = 71.35 instead of
+  // the undistorted 70. A box [71, 73] holds it only when the distortion is applied.
+  CameraModel cam = testing::ForwardCamera();
+  cam.distortion(0) = -0.5;
+  PointCloud cloud;
+  cloud.points = {{10, 3, 0}};
+  const std::vector<Eigen::Vector4f> box = {{71, 40, 73, 60}};
+  const Frustums f = ComputeFrustums(cloud, AllIndices(cloud.size()), cam, box, {});
+  ASSERT_EQ(f.points, (Indices{0}));
+  EXPECT_NEAR(f.pixel[0].x(), 71.35, 1e-3);
+  EXPECT_NEAR(f.pixel[0].y(), 50.0, 1e-4);
+  cam.distortion.setZero();
+  EXPECT_TRUE(ComputeFrustums(cloud, AllIndices(cloud.size()), cam, box, {}).points.empty());
 }
 
 }  // namespace

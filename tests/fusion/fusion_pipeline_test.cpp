@@ -102,7 +102,7 @@ eval::FusionCounts Score(const std::string& frames, FusionMethod method) {
     FusionParams p;
     p.method = method;
     const FusionResult r =
-        RunFusion(f.scan.cloud, dets, KittiImage2Projection(b.calib, b.image_size), p);
+        RunFusion(f.scan.cloud, dets, CameraFromKittiObject(b.calib, b.image_size), p);
     total += eval::CountFusion(
         eval::ScoreFusionFrame(r.labels, f.scan.cloud, b.calib, b.objects, b.image_size, scored),
         nullptr);
@@ -135,7 +135,7 @@ TEST(FusionPipeline, Frame000008ObjectsSitWhereTheLabelsAre) {
           .front());
   const std::vector<Detection> dets = DetectionsFromKittiLabels(objects);
   const FusionResult r =
-      RunFusion(f.scan.cloud, dets, KittiImage2Projection(calib, f.boxes->image_size), {});
+      RunFusion(f.scan.cloud, dets, CameraFromKittiObject(calib, f.boxes->image_size), {});
   ASSERT_EQ(r.objects.size(), 6U);
   const Eigen::Matrix4d T_cam_velo = calib.T_cam_velo();
   for (std::size_t k = 0; k < 6; ++k) {

@@ -10,14 +10,16 @@
 
 namespace lidarclust::fusion::testing {
 
-inline ImageProjection ForwardCamera() {
-  ImageProjection p;
+inline CameraModel ForwardCamera() {
+  CameraModel camera;
   // Camera axes: x_cam = -y, y_cam = -z, z_cam = x; K = [100 0 100; 0 100 50; 0 0 1].
-  p.P_image_sensor << 100, -100, 0, 0,  //
-      50, 0, -100, 0,                   //
-      1, 0, 0, 0;
-  p.image_size = {200, 100};
-  return p;
+  camera.K << 100, 0, 100, 0, 100, 50, 0, 0, 1;
+  camera.T_cam_lidar << 0, -1, 0, 0,  //
+      0, 0, -1, 0,                    //
+      1, 0, 0, 0,                     //
+      0, 0, 0, 1;
+  camera.image_size = {200, 100};
+  return camera;
 }
 
 /// Appends a solid grid of points filling [lo, hi] with the given spacing; returns the indices.

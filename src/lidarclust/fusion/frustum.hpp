@@ -8,22 +8,9 @@
 #include <Eigen/Core>
 
 #include "lidarclust/core/point_cloud.hpp"
-#include "lidarclust/io/kitti_object.hpp"
+#include "lidarclust/fusion/camera_model.hpp"
 
 namespace lidarclust::fusion {
-
-/// A pinhole projection of sensor points into an image.
-struct ImageProjection {
-  /// Homogeneous sensor point -> (u w, v w, w): pixels after division by w, w the camera depth.
-  Eigen::Matrix<double, 3, 4> P_image_sensor = Eigen::Matrix<double, 3, 4>::Zero();
-  /// The image's size; only pixels in [0, width) x [0, height) count.
-  io::ImageSize image_size;
-};
-
-/// The projection of a KITTI object frame into image_2: P2 * R0_rect * Tr_velo_to_cam (the
-/// devkit's readme.txt). An interim until the calibration layer's camera model is on main.
-[[nodiscard]] ImageProjection KittiImage2Projection(const io::KittiObjectCalib& calib,
-                                                    io::ImageSize image_size);
 
 /// Settings of ComputeFrustums.
 struct FrustumParams {
@@ -60,17 +47,18 @@ struct Frustums {
 /// The box shrunk by the shares of FrustumParams (the centre kept).
 [[nodiscard]] Eigen::Vector4f ShrinkBox(const Eigen::Vector4f& box, float shrink_x, float shrink_y);
 
-/// Projects the points of `subset` and keeps those with depth >= min_depth_m inside the image
-/// and inside at least one box (closed intervals). Deterministic and single-threaded. Throws
+/// Projects the points of `subset` through the camera model (distortion included, see
+/// fusion/projection.hpp) and keeps those with depth >= min_depth_m inside the image and inside
+/// at least one box (closed intervals). Deterministic and single-threaded. Throws
 /// std::invalid_argument for bad params or a subset index outside the cloud.
 [[nodiscard]] Frustums ComputeFrustums(const PointCloud& cloud, const Indices& subset,
-                                       const ImageProjection& projection,
+                                       const CameraModel& camera,
                                        const std::vector<Eigen::Vector4f>& boxes,
                                        const FrustumParams& params);
 
 /// The points of `subset` in front of the camera (depth >= min_depth_m) that project inside the
 /// image, in subset order. Throws std::invalid_argument for a subset index outside the cloud.
 [[nodiscard]] Indices PointsInImage(const PointCloud& cloud, const Indices& subset,
-                                    const ImageProjection& projection, float min_depth_m);
+                                    const CameraModel& camera, float min_depth_m);
 
 }  // namespace lidarclust::fusion

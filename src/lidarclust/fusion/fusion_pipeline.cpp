@@ -148,7 +148,7 @@ void FusionParams::Validate() const {
 }
 
 FrustumScene PrepareFrustums(const PointCloud& cloud, const std::vector<Detection>& detections,
-                             const ImageProjection& projection, const FusionParams& params) {
+                             const CameraModel& camera, const FusionParams& params) {
   params.Validate();
   FrustumScene scene;
   StageClock clock(&scene.stages);
@@ -159,7 +159,7 @@ FrustumScene PrepareFrustums(const PointCloud& cloud, const std::vector<Detectio
   clock.Lap("ground", ground.non_ground.size());
   std::vector<Eigen::Vector4f> boxes;
   for (const Detection& d : detections) boxes.push_back(d.box);
-  scene.frustums = ComputeFrustums(cloud, ground.non_ground, projection, boxes, params.frustum);
+  scene.frustums = ComputeFrustums(cloud, ground.non_ground, camera, boxes, params.frustum);
   clock.Lap("frustum", scene.frustums.points.size());
   return scene;
 }
@@ -273,9 +273,9 @@ std::vector<FusedObject> SummarizeObjects(const PointCloud& cloud,
 }
 
 FusionResult RunFusion(const PointCloud& cloud, const std::vector<Detection>& detections,
-                       const ImageProjection& projection, const FusionParams& params) {
+                       const CameraModel& camera, const FusionParams& params) {
   FusionResult r;
-  FrustumScene scene = PrepareFrustums(cloud, detections, projection, params);
+  FrustumScene scene = PrepareFrustums(cloud, detections, camera, params);
   r.stages = scene.stages;
   const Labels frustum_labels =
       ClusterFrustums(cloud, scene.frustums, detections, params, &r.stages);

@@ -75,8 +75,7 @@ struct FrustumScene {
 /// Region of interest, ground model and frustums. Throws std::invalid_argument for bad params.
 [[nodiscard]] FrustumScene PrepareFrustums(const PointCloud& cloud,
                                            const std::vector<Detection>& detections,
-                                           const ImageProjection& projection,
-                                           const FusionParams& params);
+                                           const CameraModel& camera, const FusionParams& params);
 
 /// One cluster per detection: per frustum point (parallel to frustums.points), the detection
 /// index or kUnassigned, by `params.method`. Appends its stages (cluster, and assign for the
@@ -115,7 +114,7 @@ struct FusionResult {
 /// The whole method on one scan. Throws std::invalid_argument for bad params.
 [[nodiscard]] FusionResult RunFusion(const PointCloud& cloud,
                                      const std::vector<Detection>& detections,
-                                     const ImageProjection& projection, const FusionParams& params);
+                                     const CameraModel& camera, const FusionParams& params);
 
 /// The cloud labels of a clustering of the frustum points (kGround on scene.ground).
 [[nodiscard]] Labels CloudLabels(std::size_t cloud_size, const FrustumScene& scene,
