@@ -66,7 +66,8 @@ Command AddRunCommand(CLI::App& app) {
       "  lidarclust run scan.pcd --ground regionwise --cluster euclidean --tolerance 0.5\n"
       "  lidarclust run scan.bin --config my.yaml --set kmeans.num_clusters=50\n"
       "Outputs in --out: <frame>.pred (int32 per input point: -2 ground, -1 none, else the\n"
-      "cluster id), clusters.csv, clusters.json, metrics.json, clusters.ply; with --render\n"
+      "cluster id), clusters.csv, clusters.json, metrics.json, clusters.ply, clusters.pcd;\n"
+      "with --render "
       "also 01_raw.png, 02_filtered.png, 03_clusters.png, 04_boxes.png, 05_distances.png,\n"
       "06_zoom.png, points_vs_distance.png and, for a KITTI frame with calib/ and image_2/,\n"
       "07_camera_depth.png and 08_camera_clusters.png.");

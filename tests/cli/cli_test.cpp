@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lidarclust/io/atomic_file.hpp"
+#include "lidarclust/io/cloud_file.hpp"
 #include "lidarclust/io/pred.hpp"
 #include "test_paths.hpp"
 
@@ -131,10 +132,16 @@ TEST_F(CliTest, StudyRunOnTheSampleWritesEveryOutput) {
   const auto out_dir = dir_ / "out";
   const auto r = RunCli("run --preset study --out " + out_dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  for (const auto* name :
-       {"000008.pred", "clusters.csv", "clusters.json", "metrics.json", "clusters.ply"}) {
+  for (const auto* name : {"000008.pred", "clusters.csv", "clusters.json", "metrics.json",
+                           "clusters.ply", "clusters.pcd"}) {
     EXPECT_TRUE(fs::exists(out_dir / name)) << name;
   }
+  // The PLY and the PCD hold the same points, labels and colours.
+  const io::LoadedCloud ply = io::ReadCloud(out_dir / "clusters.ply");
+  const io::LoadedCloud pcd = io::ReadCloud(out_dir / "clusters.pcd");
+  ASSERT_EQ(pcd.cloud.size(), ply.cloud.size());
+  EXPECT_EQ(pcd.labels, ply.labels);
+  EXPECT_EQ(pcd.cloud.points, ply.cloud.points);
   const auto scan = testing::SampleDir() / "kitti/velodyne/000008.bin";
   const std::size_t points = fs::file_size(scan) / 16;
   const Labels labels = io::ReadPred(out_dir / "000008.pred", points);

@@ -134,6 +134,9 @@ std::vector<std::filesystem::path> WriteRunOutputs(const std::filesystem::path& 
     options.colors = colors;
     io::WriteCloud(ply, loaded.cloud, options);
     written.push_back(ply);
+    const auto pcd = dir / "clusters.pcd";  // the same, for PCL's pcl_viewer and Open3D
+    io::WriteCloud(pcd, loaded.cloud, options);
+    written.push_back(pcd);
   } catch (...) {
     std::error_code ignored;
     for (const auto& path : written) std::filesystem::remove(path, ignored);

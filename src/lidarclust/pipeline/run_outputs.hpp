@@ -1,6 +1,7 @@
 #pragma once
 /// The files `lidarclust run` writes for one scan: `<frame>.pred`, `clusters.csv`,
-/// `clusters.json`, `metrics.json` and `clusters.ply`, each written whole or not at all.
+/// `clusters.json`, `metrics.json`, `clusters.ply` and `clusters.pcd` (points with colour and
+/// label), each written whole or not at all.
 
 #include <filesystem>
 #include <string>
