@@ -17,7 +17,13 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  lidarclust run                                  # the built-in KITTI sample\n"
       "  lidarclust run scan.bin --out result --ground regionwise --cluster euclidean\n"
+      "  lidarclust run --render --out result            # also the study's pictures (PNG)\n"
       "  lidarclust metrics result/clusters.ply result/000008.pred\n"
+      "  lidarclust view result                          # result/viewer.html, 3D in a browser\n"
+      "  lidarclust eval ../shared/data/kitti_object --frames 0-19 --method default\n"
+      "  lidarclust batch ../shared/data/kitti_object --out runs/ko   # resumable, progress\n"
+      "  lidarclust fuse scan.bin image.png calib.txt --detector yolox_nano.onnx\n"
+      "  lidarclust calibrate extrinsic --data ../shared/data/kitti_object --frames 0-19\n"
       "  lidarclust config --preset study               # every setting and its value\n"
       "Run `lidarclust <command> --help` for a command's options and examples.");
   std::vector<Command> commands = {
