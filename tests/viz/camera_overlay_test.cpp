@@ -23,6 +23,11 @@ io::KittiObjectCalib SampleCalib() {
   return io::ReadKittiObjectCalib(lidarclust::testing::SampleDir() / "kitti/calib/000008.txt");
 }
 
+/// Camera image_2 of the sample frame (1242 x 375).
+fusion::CameraModel Camera(const io::KittiObjectCalib& calib) {
+  return fusion::CameraFromKittiObject(calib, {1242, 375});
+}
+
 /// The devkit's projection written out by hand: P2 * R0_rect(4x4) * Tr_velo_to_cam(4x4) * p.
 Eigen::Vector3d ByHand(const io::KittiObjectCalib& calib, const Point3f& p) {
   Eigen::Matrix4d R0 = Eigen::Matrix4d::Identity();
@@ -44,7 +49,7 @@ TEST(CameraOverlay, APointLandsWhereTheDevkitProjectionSaysInItsDepthColour) {
   style.cluster_boxes = false;
   style.min_depth_m = 1.0F;
   style.max_depth_m = 41.0F;
-  const cv::Mat3b out = RenderCameraOverlay(black, calib, cloud, {0}, {}, {}, {}, style);
+  const cv::Mat3b out = RenderCameraOverlay(black, Camera(calib), cloud, {0}, {}, {}, {}, style);
   const Eigen::Vector3d expected = ByHand(calib, cloud.points[0]);
   const Eigen::Vector2d via_matrix =
       (VeloToImage2(calib) * Eigen::Vector4d(15.0, 2.0, -0.5, 1.0)).hnormalized();
@@ -69,13 +74,13 @@ TEST(CameraOverlay, ClusterModeDrawsOnlyClusteredPointsInFrontOfTheCamera) {
   style.point_radius_px = 0.0F;
   style.cluster_boxes = false;
   const cv::Mat3b out =
-      RenderCameraOverlay(black, calib, cloud, {4, kGround, 4}, {}, {}, {}, style);
+      RenderCameraOverlay(black, Camera(calib), cloud, {4, kGround, 4}, {}, {}, {}, style);
   const Eigen::Vector3d p = ByHand(calib, cloud.points[0]);
   const Rgb c = ClusterColor(4);
   EXPECT_EQ(out(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x()))),
             cv::Vec3b(c[2], c[1], c[0]));
   EXPECT_EQ(cv::countNonZero(out.reshape(1) != 0), 3) << "the ground and the point behind: none";
-  EXPECT_THROW((void)RenderCameraOverlay(black, calib, cloud, {4}, {}, {}, {}, style),
+  EXPECT_THROW((void)RenderCameraOverlay(black, Camera(calib), cloud, {4}, {}, {}, {}, style),
                std::invalid_argument);
 }
 
@@ -111,6 +116,30 @@ TEST(CameraOverlay, KittiLabelBoxesProjectOntoTheirTwoDimensionalBoxes) {
   EXPECT_GE(checked, 3);
 }
 
+TEST(CameraOverlay, DistortedCameraDrawsAtTheDistortedPixel) {
+  // A pinhole looking along +x (K = [100 0 100; 0 100 50]) with barrel distortion k1 = -0.5: the
+  // point (10, 3, 0) has x' = -0.3 and r^2 = 0.09, so x'' = -0.3 * 0.955 and u = 71.35 (v = 50);
+  // without distortion it would be at u = 70.
+  fusion::CameraModel camera;
+  camera.K << 100, 0, 100, 0, 100, 50, 0, 0, 1;
+  camera.T_cam_lidar << 0, -1, 0, 0, 0, 0, -1, 0, 1, 0, 0, 0, 0, 0, 0, 1;
+  camera.image_size = {200, 100};
+  camera.distortion(0) = -0.5;
+  const cv::Mat3b black(100, 200, cv::Vec3b(0, 0, 0));
+  PointCloud cloud;
+  cloud.points = {{10.0F, 3.0F, 0.0F}};
+  OverlayStyle style;
+  style.point_radius_px = 0.0F;
+  const cv::Mat3b out = RenderCameraOverlay(black, camera, cloud, {0}, {}, {}, {}, style);
+  EXPECT_NE(out(50, 71), cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(out(50, 70), cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(cv::countNonZero(out.reshape(1) != 0), 3) << "exactly one pixel drawn";
+  // An image of another size than the camera's is refused.
+  const cv::Mat3b small(50, 100, cv::Vec3b(0, 0, 0));
+  EXPECT_THROW((void)RenderCameraOverlay(small, camera, cloud, {0}, {}, {}, {}, style),
+               std::invalid_argument);
+}
+
 TEST(CameraOverlay, BoxesAreDrawnOnTheRealImage) {
   const auto calib = SampleCalib();
   const cv::Mat3b image = cv::imread(
@@ -127,7 +156,7 @@ TEST(CameraOverlay, BoxesAreDrawnOnTheRealImage) {
   }
   ASSERT_FALSE(boxes_2d.empty());
   const cv::Mat3b out =
-      RenderCameraOverlay(image, calib, PointCloud{}, {}, {}, boxes_3d, boxes_2d, {});
+      RenderCameraOverlay(image, Camera(calib), PointCloud{}, {}, {}, boxes_3d, boxes_2d, {});
   // The 2D box's top-left corner is painted in its colour (BGR 0, 255, 255).
   const auto& b = boxes_2d.front().ltrb_px;
   const cv::Vec3b at =

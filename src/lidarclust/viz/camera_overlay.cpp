@@ -2,31 +2,41 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
+#include "lidarclust/fusion/projection.hpp"
 #include "lidarclust/viz/canvas.hpp"
 #include "lidarclust/viz/point_colors.hpp"
 
 namespace lidarclust::viz {
 namespace {
 
-/// Velodyne -> rectified camera 0 (R0_rect * Tr_velo_to_cam) and rectified -> image_2 (P2).
+/// LiDAR -> camera (T_cam_lidar) and camera -> pixel (the model's intrinsics).
 struct Projector {
-  Eigen::Matrix4d T_rect_velo;
-  Eigen::Matrix<double, 3, 4> P2;
+  Eigen::Matrix4d T_cam_lidar;
+  fusion::IntrinsicProjector intrinsics;
+  bool distorted = false;
 
-  [[nodiscard]] Eigen::Vector3d ToRect(const Point3f& p) const {
-    return (T_rect_velo * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0)).head<3>();
+  [[nodiscard]] Eigen::Vector3d ToCam(const Point3f& p) const {
+    return (T_cam_lidar * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0)).head<3>();
   }
-  /// Pixel and depth of a rectified-camera point (depth = its z).
-  [[nodiscard]] PixelDepth ToPixel(const Eigen::Vector3d& p_rect) const {
-    const Eigen::Vector3d h = P2 * p_rect.homogeneous();
-    return {static_cast<float>(h.x() / h.z()), static_cast<float>(h.y() / h.z()),
-            static_cast<float>(p_rect.z())};
+  /// Pixel and depth of a camera point (depth = its z); nullopt where the model has none.
+  [[nodiscard]] std::optional<PixelDepth> ToPixel(const Eigen::Vector3d& p_cam) const {
+    const auto p = intrinsics.Project(p_cam);
+    if (!p) return std::nullopt;
+    return PixelDepth{static_cast<float>(p->pixel.x()), static_cast<float>(p->pixel.y()),
+                      static_cast<float>(p_cam.z())};
   }
 };
+
+cv::Point ToPoint(const PixelDepth& p) {
+  return {static_cast<int>(std::lround(std::clamp(static_cast<double>(p.u_px), -1e7, 1e7))),
+          static_cast<int>(std::lround(std::clamp(static_cast<double>(p.v_px), -1e7, 1e7)))};
+}
 
 void DrawEdge(Canvas& canvas, const Projector& projector, Eigen::Vector3d a, Eigen::Vector3d b,
               double min_depth, const cv::Scalar& color, int thickness) {
@@ -35,22 +45,27 @@ void DrawEdge(Canvas& canvas, const Projector& projector, Eigen::Vector3d a, Eig
     const double t = (min_depth - a.z()) / (b.z() - a.z());
     (a.z() < min_depth ? a : b) = a + t * (b - a);
   }
-  const PixelDepth pa = projector.ToPixel(a), pb = projector.ToPixel(b);
-  cv::Point2d p0(pa.u_px, pa.v_px), p1(pb.u_px, pb.v_px);
   const cv::Rect guard(-4 * canvas.image.cols, -4 * canvas.image.rows, 9 * canvas.image.cols,
                        9 * canvas.image.rows);
-  cv::Point i0(static_cast<int>(std::lround(std::clamp(p0.x, -1e7, 1e7))),
-               static_cast<int>(std::lround(std::clamp(p0.y, -1e7, 1e7))));
-  cv::Point i1(static_cast<int>(std::lround(std::clamp(p1.x, -1e7, 1e7))),
-               static_cast<int>(std::lround(std::clamp(p1.y, -1e7, 1e7))));
-  if (!cv::clipLine(guard, i0, i1)) return;
-  cv::line(canvas.image, i0, i1, color, thickness, cv::LINE_AA);
+  // A straight edge stays straight in a pinhole image; with distortion it bends: follow it.
+  const int pieces = projector.distorted ? 16 : 1;
+  std::optional<PixelDepth> previous = projector.ToPixel(a);
+  for (int k = 1; k <= pieces; ++k) {
+    const std::optional<PixelDepth> next =
+        projector.ToPixel(a + (b - a) * (static_cast<double>(k) / pieces));
+    if (previous && next) {
+      cv::Point i0 = ToPoint(*previous), i1 = ToPoint(*next);
+      if (cv::clipLine(guard, i0, i1))
+        cv::line(canvas.image, i0, i1, color, thickness, cv::LINE_AA);
+    }
+    previous = next;
+  }
 }
 
 void DrawBox(Canvas& canvas, const Projector& projector, const std::array<Point3f, 8>& corners,
              const Rgb& color, const std::string& text, const OverlayStyle& style) {
   std::array<Eigen::Vector3d, 8> rect;
-  for (std::size_t k = 0; k < 8; ++k) rect[k] = projector.ToRect(corners[k]);
+  for (std::size_t k = 0; k < 8; ++k) rect[k] = projector.ToCam(corners[k]);
   for (const auto& [i, j] : BoxEdges()) {
     DrawEdge(canvas, projector, rect[static_cast<std::size_t>(i)],
              rect[static_cast<std::size_t>(j)], style.min_depth_m, ToScalar(color),
@@ -61,8 +76,9 @@ void DrawBox(Canvas& canvas, const Projector& projector, const std::array<Point3
   std::optional<cv::Point> anchor;
   for (std::size_t k = 4; k < 8; ++k) {
     if (rect[k].z() < style.min_depth_m) continue;
-    const PixelDepth p = projector.ToPixel(rect[k]);
-    const cv::Point q(static_cast<int>(std::lround(p.u_px)), static_cast<int>(std::lround(p.v_px)));
+    const std::optional<PixelDepth> p = projector.ToPixel(rect[k]);
+    if (!p) continue;
+    const cv::Point q = ToPoint(*p);
     if (!anchor || q.y < anchor->y) anchor = q;
   }
   if (anchor) DrawText(canvas, text, {anchor->x, anchor->y - 6}, style.text_scale, color);
@@ -110,7 +126,7 @@ std::array<Point3f, 8> KittiBoxCornersVelo(const io::KittiObject& object,
   return corners;
 }
 
-cv::Mat3b RenderCameraOverlay(const cv::Mat3b& image_bgr, const io::KittiObjectCalib& calib,
+cv::Mat3b RenderCameraOverlay(const cv::Mat3b& image_bgr, const fusion::CameraModel& camera,
                               const PointCloud& cloud, const Labels& labels,
                               const std::vector<ClusterInfo>& clusters,
                               const std::vector<SceneBox>& scene_boxes,
@@ -120,14 +136,21 @@ cv::Mat3b RenderCameraOverlay(const cv::Mat3b& image_bgr, const io::KittiObjectC
   if (style.color_by == OverlayColorBy::kCluster && labels.size() != cloud.size()) {
     throw std::invalid_argument("RenderCameraOverlay: labels must hold one label per point");
   }
-  const Projector projector{calib.T_cam_velo(), calib.P2};
+  if (camera.image_size.width != image_bgr.cols || camera.image_size.height != image_bgr.rows) {
+    throw std::invalid_argument("RenderCameraOverlay: the camera's image size is not the image's");
+  }
+  const Projector projector{camera.T_cam_lidar,
+                            fusion::IntrinsicProjector(camera, {style.min_depth_m}),
+                            camera.HasDistortion()};
   Canvas canvas{image_bgr.clone(),
                 cv::Mat1f(image_bgr.rows, image_bgr.cols, std::numeric_limits<float>::infinity())};
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     if (style.color_by == OverlayColorBy::kCluster && labels[i] < 0) continue;
-    const Eigen::Vector3d p_rect = projector.ToRect(cloud.points[i]);
-    if (!(p_rect.z() >= style.min_depth_m)) continue;
-    const PixelDepth p = projector.ToPixel(p_rect);
+    const Eigen::Vector3d p_cam = projector.ToCam(cloud.points[i]);
+    if (!(p_cam.z() >= style.min_depth_m)) continue;
+    const std::optional<PixelDepth> projected = projector.ToPixel(p_cam);
+    if (!projected) continue;
+    const PixelDepth& p = *projected;
     const Rgb color = style.color_by == OverlayColorBy::kCluster
                           ? ClusterColor(labels[i])
                           : TurboColor(1.0F - (p.depth_m - style.min_depth_m) /

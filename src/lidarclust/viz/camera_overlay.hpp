@@ -1,7 +1,8 @@
 #pragma once
-/// Camera overlays: scan points projected into a KITTI camera image with
-/// P2 * R0_rect * Tr_velo_to_cam (object devkit readme.txt), coloured by depth or by cluster,
-/// with 2D detection boxes and 3D boxes projected as wireframes.
+/// Camera overlays: scan points projected into a camera image through a calibrated camera model
+/// (fusion/camera_model.hpp: KITTI's P2 * R0_rect * Tr_velo_to_cam, or a pinhole with OpenCV
+/// distortion), coloured by depth or by cluster, with 2D detection boxes and 3D boxes projected
+/// as wireframes.
 
 #include <array>
 #include <string>
@@ -11,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "lidarclust/core/cluster_summary.hpp"
+#include "lidarclust/fusion/camera_model.hpp"
 #include "lidarclust/io/kitti_object.hpp"
 #include "lidarclust/pipeline/palette.hpp"
 
@@ -75,9 +77,11 @@ struct OverlayStyle {
 /// Draws the overlay on a copy of `image_bgr` (an 8-bit BGR camera image): the points that lie
 /// in front of the camera and inside the image (depth-tested, nearest on top), then the 3D boxes
 /// (clusters' oriented boxes if enabled, then `scene_boxes`) clipped at min_depth_m, then the 2D
-/// boxes. `labels` must hold one label per point in kCluster mode (else std::invalid_argument).
+/// boxes. With distortion, box edges are drawn as polylines that follow it. `labels` must hold
+/// one label per point in kCluster mode, and the camera's image size must be the image's (else
+/// std::invalid_argument).
 [[nodiscard]] cv::Mat3b RenderCameraOverlay(const cv::Mat3b& image_bgr,
-                                            const io::KittiObjectCalib& calib,
+                                            const fusion::CameraModel& camera,
                                             const PointCloud& cloud, const Labels& labels,
                                             const std::vector<ClusterInfo>& clusters,
                                             const std::vector<SceneBox>& scene_boxes,

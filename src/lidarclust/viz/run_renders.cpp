@@ -36,6 +36,8 @@ std::vector<std::filesystem::path> WriteRunRenders(const std::filesystem::path& 
     const io::KittiObjectCalib calib = io::ReadKittiObjectCalib(files->calib);
     const cv::Mat3b image = cv::imread(files->image.string(), cv::IMREAD_COLOR);
     if (image.empty()) throw std::runtime_error(files->image.string() + ": not a readable image");
+    const fusion::CameraModel camera =
+        fusion::CameraFromKittiObject(calib, {image.cols, image.rows});
     std::vector<ImageBox> boxes_2d;
     std::vector<SceneBox> boxes_3d;
     if (!files->labels.empty()) {
@@ -48,14 +50,14 @@ std::vector<std::filesystem::path> WriteRunRenders(const std::filesystem::path& 
     OverlayStyle depth;
     depth.cluster_boxes = false;
     const auto depth_path = dir / "07_camera_depth.png";
-    WritePng(depth_path, RenderCameraOverlay(image, calib, cloud, result.labels, result.clusters,
+    WritePng(depth_path, RenderCameraOverlay(image, camera, cloud, result.labels, result.clusters,
                                              boxes_3d, boxes_2d, depth));
     written.push_back(depth_path);
     OverlayStyle clusters;
     clusters.color_by = OverlayColorBy::kCluster;
     const auto clusters_path = dir / "08_camera_clusters.png";
-    WritePng(clusters_path, RenderCameraOverlay(image, calib, cloud, result.labels, result.clusters,
-                                                {}, {}, clusters));
+    WritePng(clusters_path, RenderCameraOverlay(image, camera, cloud, result.labels,
+                                                result.clusters, {}, {}, clusters));
     written.push_back(clusters_path);
   } catch (...) {
     std::error_code ignored;
