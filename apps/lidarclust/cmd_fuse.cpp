@@ -18,6 +18,9 @@
 #include "lidarclust/io/camera_yaml.hpp"
 #include "lidarclust/io/cloud_file.hpp"
 #include "lidarclust/io/kitti_object.hpp"
+#include "lidarclust/pipeline/palette.hpp"
+#include "lidarclust/viz/camera_overlay.hpp"
+#include "lidarclust/viz/png.hpp"
 
 namespace lidarclust::cli {
 namespace {
@@ -83,6 +86,28 @@ fusion::CameraModel ReadCamera(const std::string& path, io::ImageSize image_size
   return fusion::CameraFromKittiObject(io::ReadKittiObjectCalib(path), image_size);
 }
 
+/// `<frame>_overlay.png`: the image with every object's points in its colour, its 3D box and its
+/// detection box labelled with class and score.
+std::filesystem::path WriteOverlay(const std::string& dir, const std::string& frame,
+                                   const cv::Mat& image, const fusion::CameraModel& camera,
+                                   const PointCloud& cloud, const fusion::FusionResult& result) {
+  std::vector<ClusterInfo> clusters;
+  std::vector<viz::ImageBox> boxes;
+  for (const auto& object : result.objects) {
+    const Rgb color = ClusterColor(static_cast<std::int32_t>(object.index));
+    if (object.cluster.num_points > 0) clusters.push_back(object.cluster);
+    boxes.push_back(
+        {object.detection.box, color,
+         fmt::format("{} {:.2f}", object.detection.class_name, object.detection.score)});
+  }
+  viz::OverlayStyle style;
+  style.color_by = viz::OverlayColorBy::kCluster;
+  const auto path = std::filesystem::path(dir) / (frame + "_overlay.png");
+  viz::WritePng(path, viz::RenderCameraOverlay(image, camera, cloud, result.labels, clusters, {},
+                                               boxes, style));
+  return path;
+}
+
 void PrintObjects(const std::string& frame, std::size_t points, const fusion::FusionResult& r,
                   double detector_ms) {
   fmt::print("{}: {} points, {} detections\n\n", frame, points, r.objects.size());
@@ -131,7 +156,14 @@ int Fuse(const FuseOptions& o) {
   params.frustum.shrink_x = params.frustum.shrink_y = o.shrink;
   const fusion::FusionResult result = fusion::RunFusion(loaded.cloud, detections, camera, params);
   const std::string frame = std::filesystem::path(o.scan).stem().string();
-  const auto written = fusion::WriteFusionOutputs(o.out, frame, loaded, result, camera.T_cam_lidar);
+  auto written = fusion::WriteFusionOutputs(o.out, frame, loaded, result, camera.T_cam_lidar);
+  try {
+    written.push_back(WriteOverlay(o.out, frame, image, camera, loaded.cloud, result));
+  } catch (...) {
+    std::error_code ignored;
+    for (const auto& path : written) std::filesystem::remove(path, ignored);
+    throw;
+  }
   if (!o.quiet) {
     PrintObjects(frame, loaded.cloud.size(), result, detector_ms);
     fmt::print("wrote {} files to {}/\n", written.size(), o.out);
@@ -187,7 +219,8 @@ Command AddFuseCommand(CLI::App& app) {
       "  \"class\": \"car\", \"score\": 0.9, \"class_id\": 2}]} (pixels; score and class_id\n"
       "  optional), or CSV with a header naming left,top,right,bottom,class[,score,class_id].\n"
       "Outputs in --out: objects.json, <frame>.txt (KITTI label_2 of the 3D objects),\n"
-      "<frame>.pred (int32 per input point: -2 ground, -1 none, i = object i of objects.json).");
+      "<frame>.pred (int32 per input point: -2 ground, -1 none, i = object i of objects.json),\n"
+      "<frame>_overlay.png (the image with each object's points, 3D box and detection box).");
   return {fuse, [o] { return Fuse(*o); }};
 }
 

@@ -27,6 +27,8 @@ Command AddCalibrateCommand(CLI::App& app);
 Command AddFuseCommand(CLI::App& app);
 /// `lidarclust view`: one self-contained HTML file with an interactive 3D view of a scan.
 Command AddViewCommand(CLI::App& app);
+/// `lidarclust sync`: nearest-in-time matching of LiDAR and camera frames.
+Command AddSyncCommand(CLI::App& app);
 /// `lidarclust eval`: scores methods on a dataset with the protocol of ../shared/METRICS.md.
 void AddEvalCommand(CLI::App& app);
 /// `lidarclust batch`: the pipeline on every scan of a folder, resumable, in shards.

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
       "  lidarclust eval ../shared/data/kitti_object --frames 0-19 --method default\n"
       "  lidarclust batch ../shared/data/kitti_object --out runs/ko   # resumable, progress\n"
       "  lidarclust fuse scan.bin image.png calib.txt --detector yolox_nano.onnx\n"
+      "  lidarclust sync lidar/timestamps.txt camera/timestamps.txt -o pairs.csv\n"
       "  lidarclust calibrate extrinsic --data ../shared/data/kitti_object --frames 0-19\n"
       "  lidarclust config --preset study               # every setting and its value\n"
       "Run `lidarclust <command> --help` for a command's options and examples.");
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
       lidarclust::cli::AddRunCommand(app),       lidarclust::cli::AddMetricsCommand(app),
       lidarclust::cli::AddConfigCommand(app),    lidarclust::cli::AddBatchCommand(app),
       lidarclust::cli::AddCalibrateCommand(app), lidarclust::cli::AddFuseCommand(app),
-      lidarclust::cli::AddViewCommand(app),
+      lidarclust::cli::AddViewCommand(app),      lidarclust::cli::AddSyncCommand(app),
   };
   // Commands that run from their CLI11 callback, inside parse().
   lidarclust::cli::AddEvalCommand(app);

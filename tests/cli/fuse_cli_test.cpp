@@ -11,6 +11,8 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "lidarclust/fusion/camera_model.hpp"
 #include "lidarclust/io/atomic_file.hpp"
@@ -87,6 +89,13 @@ TEST(FuseCli, OracleBoxesGiveSixCarsWithDistancesAndTheThreeFiles) {
   int lines = 0;
   while (std::getline(label, line)) lines += line.rfind("Car ", 0) == 0;
   EXPECT_EQ(lines, 6);
+  // The overlay: a picture of the image's size, changed where the objects are drawn.
+  const cv::Mat overlay = cv::imread((out / "000008_overlay.png").string(), cv::IMREAD_COLOR);
+  const cv::Mat image = cv::imread((Kitti() / "image_2" / "000008.png").string(), cv::IMREAD_COLOR);
+  ASSERT_EQ(overlay.size(), image.size());
+  cv::Mat diff;
+  cv::absdiff(overlay, image, diff);
+  EXPECT_GT(cv::countNonZero(diff.reshape(1)), 1000);
   fs::remove_all(out);
 }
 
