@@ -19,6 +19,7 @@
 #include "lidarclust/io/camera_yaml.hpp"
 #include "lidarclust/io/kitti_bin.hpp"
 #include "lidarclust/io/pred.hpp"
+#include "run_cli.hpp"
 #include "test_paths.hpp"
 
 namespace lidarclust {
@@ -26,22 +27,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Output {
-  int exit_code = -1;
-  std::string text;  // stdout and stderr
-};
+using Output = testing::CliOutput;
 
-Output RunCli(const std::string& args) {
-  const std::string command = testing::CliPath().string() + " " + args + " 2>&1";
-  Output r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) r.text += buffer.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Output RunCli(const std::string& args) { return testing::RunLidarclust(args); }
 
 fs::path Kitti() { return testing::SharedDataDir() / "kitti_object"; }
 

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
-#include <ctime>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -14,6 +12,7 @@
 #include "lidarclust/core/kmeans.hpp"
 #include "lidarclust/core/oriented_box.hpp"
 #include "lidarclust/core/plane_fit.hpp"
+#include "lidarclust/pipeline/stage_clock.hpp"
 
 namespace lidarclust::fusion {
 namespace {
@@ -25,33 +24,6 @@ constexpr std::array<std::pair<FusionMethod, std::string_view>, 5> kMethodNames{
     {FusionMethod::kKMeansRandom, "kmeans-random"},
     {FusionMethod::kKMeansPlusPlus, "kmeans++"},
 }};
-
-/// Times consecutive stages, wall and process CPU time (as the pipeline's StageClock).
-class StageClock {
- public:
-  explicit StageClock(std::vector<StageTiming>* out) : out_(out) {}
-  void Lap(std::string name, std::size_t points_out) {
-    const auto now = std::chrono::steady_clock::now();
-    const double cpu_now = ProcessCpuMs();
-    if (out_ != nullptr) {
-      out_->push_back({std::move(name),
-                       std::chrono::duration<double, std::milli>(now - start_).count(),
-                       cpu_now - cpu_start_, points_out});
-    }
-    start_ = now;
-    cpu_start_ = cpu_now;
-  }
-
- private:
-  static double ProcessCpuMs() {
-    timespec t{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
-  }
-  std::vector<StageTiming>* out_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  double cpu_start_ = ProcessCpuMs();
-};
 
 GroundSegmentation SegmentGround(const PointCloud& cloud, const Indices& subset,
                                  const FusionParams& params) {

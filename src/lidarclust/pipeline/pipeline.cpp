@@ -1,8 +1,6 @@
 #include "lidarclust/pipeline/pipeline.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <ctime>
 #include <utility>
 
 #include "lidarclust/core/dbscan.hpp"
@@ -12,34 +10,10 @@
 #include "lidarclust/core/kmeans.hpp"
 #include "lidarclust/core/range_image_clustering.hpp"
 #include "lidarclust/core/standardize.hpp"
+#include "lidarclust/pipeline/stage_clock.hpp"
 
 namespace lidarclust {
 namespace {
-
-/// Times consecutive stages of one run.
-class StageClock {
- public:
-  explicit StageClock(std::vector<StageTiming>& out) : out_(out) {}
-  /// Closes the current stage under `name` with `points_out` points handed on.
-  void Lap(std::string name, std::size_t points_out) {
-    const auto now = std::chrono::steady_clock::now();
-    const double cpu_now = ProcessCpuMs();
-    const double ms = std::chrono::duration<double, std::milli>(now - start_).count();
-    out_.push_back({std::move(name), ms, cpu_now - cpu_start_, points_out});
-    start_ = now;
-    cpu_start_ = cpu_now;
-  }
-
- private:
-  static double ProcessCpuMs() {
-    timespec t{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
-  }
-  std::vector<StageTiming>& out_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  double cpu_start_ = ProcessCpuMs();
-};
 
 GroundSegmentation SegmentGround(const PointCloud& cloud, const Indices& subset,
                                  const PipelineConfig& config, PipelineResult& result) {
@@ -141,7 +115,7 @@ void ComputeIndices(const PointCloud& cloud, const PipelineConfig& config, Pipel
 PipelineResult RunPipeline(const PointCloud& cloud, const PipelineConfig& config) {
   config.Validate();
   PipelineResult result;
-  StageClock clock(result.stages);
+  StageClock clock(&result.stages);
 
   // The height crop of the study is applied after the ground model, to the points it left:
   // fitted before the crop, the ground plane is the road, not the largest horizontal surface

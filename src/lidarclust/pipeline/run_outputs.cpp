@@ -46,19 +46,21 @@ std::string ClustersCsv(const PipelineResult& result) {
   return csv;
 }
 
+nlohmann::json ClusterJson(const ClusterInfo& c) {
+  return {{"id", c.id},
+          {"points", c.num_points},
+          {"distance_m", c.distance_m},
+          {"centroid_m", Vec(c.centroid_m)},
+          {"aabb", {{"min_m", Vec(c.aabb.min_m)}, {"max_m", Vec(c.aabb.max_m)}}},
+          {"obb",
+           {{"center_m", Vec(c.obb.center_m)},
+            {"size_m", Vec(c.obb.size_m)},
+            {"yaw_rad", c.obb.yaw_rad}}}};
+}
+
 nlohmann::json ClustersJson(const PipelineResult& result) {
   nlohmann::json clusters = nlohmann::json::array();
-  for (const auto& c : result.clusters) {
-    clusters.push_back({{"id", c.id},
-                        {"points", c.num_points},
-                        {"distance_m", c.distance_m},
-                        {"centroid_m", Vec(c.centroid_m)},
-                        {"aabb", {{"min_m", Vec(c.aabb.min_m)}, {"max_m", Vec(c.aabb.max_m)}}},
-                        {"obb",
-                         {{"center_m", Vec(c.obb.center_m)},
-                          {"size_m", Vec(c.obb.size_m)},
-                          {"yaw_rad", c.obb.yaw_rad}}}});
-  }
+  for (const auto& c : result.clusters) clusters.push_back(ClusterJson(c));
   return {{"clusters", clusters}};
 }
 

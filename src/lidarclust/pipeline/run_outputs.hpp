@@ -27,6 +27,9 @@ struct RunInput {
 
 /// The cluster table as CSV: id, points, distance, centroid, axis-aligned and oriented boxes.
 [[nodiscard]] std::string ClustersCsv(const PipelineResult& result);
+/// One cluster as JSON: id, points, distance_m, centroid_m, aabb {min_m, max_m} and obb
+/// {center_m, size_m, yaw_rad} (metres, radians).
+[[nodiscard]] nlohmann::json ClusterJson(const ClusterInfo& cluster);
 /// The cluster table as JSON (metres, radians).
 [[nodiscard]] nlohmann::json ClustersJson(const PipelineResult& result);
 /// Indices, point counts after each stage, milliseconds per stage and the config used.

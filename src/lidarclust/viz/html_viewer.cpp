@@ -4,8 +4,10 @@
 #include <cstring>
 #include <stdexcept>
 #include <string_view>
+#include <utility>
 
 #include "lidarclust/io/atomic_file.hpp"
+#include "lidarclust/pipeline/run_outputs.hpp"
 #include "lidarclust/viz/viewer_assets.hpp"
 
 namespace lidarclust::viz {
@@ -24,8 +26,6 @@ std::string Base64OfColors(const std::vector<Rgb>& colors) {
   static_assert(sizeof(Rgb) == 3);
   return Base64({reinterpret_cast<const std::uint8_t*>(colors.data()), colors.size() * 3});
 }
-
-nlohmann::json Vec(const Point3f& p) { return {p.x(), p.y(), p.z()}; }
 
 std::string EscapeHtml(std::string_view text) {
   std::string out;
@@ -112,16 +112,9 @@ nlohmann::json ViewerData(const PointCloud& cloud, const Labels& labels,
       throw std::invalid_argument("ViewerData: clusters[i].id must be i");
     }
     const Rgb color = ClusterColor(c.id);
-    table.push_back({{"id", c.id},
-                     {"points", c.num_points},
-                     {"distance_m", c.distance_m},
-                     {"centroid_m", Vec(c.centroid_m)},
-                     {"aabb", {{"min_m", Vec(c.aabb.min_m)}, {"max_m", Vec(c.aabb.max_m)}}},
-                     {"obb",
-                      {{"center_m", Vec(c.obb.center_m)},
-                       {"size_m", Vec(c.obb.size_m)},
-                       {"yaw_rad", c.obb.yaw_rad}}},
-                     {"color", {color[0], color[1], color[2]}}});
+    nlohmann::json row = ClusterJson(c);
+    row["color"] = {color[0], color[1], color[2]};
+    table.push_back(std::move(row));
   }
   std::size_t ground = 0, unassigned = 0;
   for (const auto label : labels) {
