@@ -26,6 +26,14 @@ void PrintRunReport(const RunInput& input, const io::LoadedCloud& loaded,
     fmt::print(
         "ground plane {:+.3f} x {:+.3f} y {:+.3f} z {:+.3f} = 0 ({} points, height {:.2f} m)\n",
         p[0], p[1], p[2], p[3], result.ground_points, -p[3] / p[2]);
+  } else if (result.regionwise && result.regionwise->road_plane_found) {
+    const auto& g = *result.regionwise;
+    const auto& p = g.road_plane;
+    fmt::print(
+        "ground: {} points in {} of {} bins; road plane {:+.3f} x {:+.3f} y {:+.3f} z {:+.3f} = 0 "
+        "({} bins within {:.0f} m, sensor {:.2f} m above it)\n",
+        result.ground_points, g.ground_bins, g.bins, p[0], p[1], p[2], p[3], g.road_plane_bins,
+        RegionGroundSummary::kRoadPlaneRangeM, p[3]);
   } else {
     fmt::print("ground: {} points\n", result.ground_points);
   }

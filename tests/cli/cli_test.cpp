@@ -157,5 +157,21 @@ TEST_F(CliTest, StudyRunOnTheSampleWritesEveryOutput) {
   EXPECT_NE(r.out.find("Silhouette"), std::string::npos);
 }
 
+TEST_F(CliTest, DefaultRunReportsTheRegionwiseRoadPlane) {
+  const auto out_dir = dir_ / "out";
+  const auto r = RunCli("run --set indices_enabled=false --out " + out_dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto metrics = nlohmann::json::parse(io::ReadWholeFile(out_dir / "metrics.json"));
+  const auto& model = metrics.at("ground_model").at("regionwise");
+  EXPECT_GT(model.at("ground_bins").get<int>(), 50);
+  EXPECT_LE(model.at("ground_bins").get<int>(), model.at("bins").get<int>());
+  EXPECT_NEAR(model.at("sensor_height_m").get<double>(), 1.73, 0.15);
+  const auto plane = metrics.at("ground_plane").at("coefficients");
+  EXPECT_NEAR(-plane[3].get<double>() / plane[2].get<double>(), -1.73, 0.15);
+  EXPECT_GT(plane[2].get<double>(), 0.99);
+  EXPECT_EQ(metrics.at("ground_plane").at("source").get<std::string>(), "regionwise road plane");
+  EXPECT_NE(r.out.find("road plane"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace lidarclust

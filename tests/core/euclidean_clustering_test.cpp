@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -94,6 +96,38 @@ TEST(EuclideanClusters, GrowingToleranceMatchesBruteForce) {
     params.tolerance_growth_per_m = 0.0F;
     EXPECT_NE(EuclideanClusters(cloud, AllIndices(cloud.size()), params), got)
         << "the growth should change the clusters of this cloud";
+  }
+}
+
+TEST(EuclideanClusters, GrowingToleranceMatchesBruteForceAcrossRangeBands) {
+  // Patches of points straddling every range band of the default preset's growth (edges near
+  // 10, 25, 47.5 and 81 m from the sensor at the origin), some 2-5 m deep so that pairs cross
+  // a band edge, out to 90 m; in a shuffled subset with a few points left out.
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1.0F, 1.0F);
+    PointCloud cloud;
+    for (const float range : {4.0F, 9.8F, 10.1F, 24.7F, 25.2F, 47.0F, 48.0F, 62.0F, 80.9F, 90.0F}) {
+      const float azimuth = 3.0F * u(rng);
+      const float depth = 2.0F + 1.5F * (u(rng) + 1.0F);
+      for (int k = 0; k < 250; ++k) {
+        const float r = range + 0.5F * depth * u(rng);
+        const float a = azimuth + 0.02F * u(rng);
+        cloud.points.emplace_back(r * std::cos(a), r * std::sin(a), -1.0F + 0.8F * u(rng));
+      }
+    }
+    Indices subset;
+    for (std::uint32_t i = 0; i < cloud.size(); ++i) {
+      if (i % 17 != 3) subset.push_back(i);
+    }
+    std::shuffle(subset.begin(), subset.end(), rng);
+    EuclideanParams params;
+    params.tolerance_m = 0.3F;
+    params.tolerance_growth_per_m = 0.015F;
+    params.min_points = 3;
+    const Labels got = EuclideanClusters(cloud, subset, params);
+    EXPECT_EQ(got, Oracle(cloud, subset, params)) << "seed " << seed;
+    EXPECT_GT(ClusterCount(got), 5) << "seed " << seed;
   }
 }
 

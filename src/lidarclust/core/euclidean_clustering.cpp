@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -133,6 +134,82 @@ GrowingLinker MakeGrowingLinker(const CellGrid& grid, const EuclideanParams& par
   return linker;
 }
 
+// Range bands of the growing tolerance: each band's tolerance at its far edge is at most this
+// many times the one at its near edge. A band's grid has cells sized by its near-edge
+// tolerance, so its search reaches about kBandRatio * sqrt(3) cells instead of the
+// (farthest tolerance / nearest tolerance) * sqrt(3) of one grid for the whole scan.
+constexpr double kBandRatio = 1.5;
+
+// Joins, in `points` (one element per cloud index), every two points of `subset` that the
+// growing tolerance links. Band k holds the points with range in [low_k, high_k); every pair
+// whose nearer point lies in band k is searched in one grid over the points with range in
+// [low_k, high_k + t(high_k)) (the farther point is at most t(high_k) beyond), whose cells of
+// side t(low_k) / sqrt(3) are linked inside (every point there has a tolerance >= t(low_k)).
+void LinkGrowing(const PointCloud& cloud, const Indices& subset, const EuclideanParams& params,
+                 ConcurrentUnionFind& points) {
+  std::vector<float> range_m(subset.size());
+  double max_range_m = 0.0;
+  for (std::size_t k = 0; k < subset.size(); ++k) {
+    const std::uint32_t i = subset[k];
+    if (i >= cloud.size()) {
+      throw std::invalid_argument("subset: index " + std::to_string(i) +
+                                  " is out of range for a cloud of " +
+                                  std::to_string(cloud.size()) + " points");
+    }
+    range_m[k] = cloud.points[i].norm();  // NaN or inf for non-finite points: in no band
+    if (std::isfinite(range_m[k])) max_range_m = std::max(max_range_m, double{range_m[k]});
+  }
+  const double t0 = params.tolerance_m;
+  const double growth = params.tolerance_growth_per_m;
+  Indices band;
+  for (double low = 0.0; low <= max_range_m;) {
+    const double t_low = t0 + growth * low;
+    const double high = low + (kBandRatio - 1.0) * t_low / growth;
+    const double grid_end = (high + t0 + growth * high) * (1.0 + kSlack);
+    band.clear();
+    for (std::size_t k = 0; k < subset.size(); ++k) {
+      if (range_m[k] >= low && range_m[k] < grid_end) band.push_back(subset[k]);
+    }
+    const double side = t_low / std::sqrt(3.0) * (1.0 - kSlack);
+    const CellGrid grid = detail::BuildCellGrid(cloud, band, side, "tolerance_m");
+    ConcurrentUnionFind cells(grid.CellCount());
+    detail::LinkNeighbourCells(grid, MakeGrowingLinker(grid, params), cells);
+    for (std::uint32_t c = 0; c < grid.CellCount(); ++c) {
+      const std::uint32_t root_point = grid.cloud_index[grid.cell_begin[cells.Find(c)]];
+      for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
+        points.Unite(grid.cloud_index[j], root_point);
+      }
+    }
+    low = high;
+  }
+}
+
+// The labels of the growing tolerance: components of the point-level sets of LinkGrowing.
+Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
+                       const EuclideanParams& params) {
+  ConcurrentUnionFind points(cloud.size());
+  LinkGrowing(cloud, subset, params, points);
+  std::vector<std::size_t> set_size(cloud.size(), 0);
+  std::vector<std::uint32_t> first_index(cloud.size(), std::numeric_limits<std::uint32_t>::max());
+  for (const std::uint32_t i : subset) {
+    const Point3f& p = cloud.points[i];
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) continue;
+    const std::uint32_t root = points.Find(i);
+    ++set_size[root];
+    first_index[root] = std::min(first_index[root], i);
+  }
+  const std::vector<std::int32_t> id =
+      detail::NumberSets(points, first_index, [&](std::uint32_t root) {
+        return set_size[root] > 0 && set_size[root] >= params.min_points &&
+               set_size[root] <= params.max_points;
+      });
+  Labels labels(cloud.size(), kUnassigned);
+  for (const std::uint32_t i : subset) {
+    if (set_size[points.Find(i)] > 0) labels[i] = id[i];
+  }
+  return labels;
+}
+
 }  // namespace
 
 void EuclideanParams::Validate() const {
@@ -150,6 +227,7 @@ void EuclideanParams::Validate() const {
 Labels EuclideanClusters(const PointCloud& cloud, const Indices& subset,
                          const EuclideanParams& params) {
   params.Validate();
+  if (params.tolerance_growth_per_m > 0.0F) return GrowingClusters(cloud, subset, params);
   // Cells of side tolerance / sqrt(3), shrunk by the slack: any two points of one cell are
   // closer than the tolerance, so each cell is one union-find element.
   const double side = params.tolerance_m / std::sqrt(3.0) * (1.0 - kSlack);
@@ -159,14 +237,10 @@ Labels EuclideanClusters(const PointCloud& cloud, const Indices& subset,
   if (cells == 0) return labels;
 
   ConcurrentUnionFind sets(cells);
-  if (params.tolerance_growth_per_m == 0.0F) {
-    const auto tolerance = static_cast<double>(params.tolerance_m);
-    const FixedLinker linker{grid, static_cast<float>(tolerance * tolerance),
-                             tolerance * (1.0 + kSlack)};
-    detail::LinkNeighbourCells(grid, linker, sets);
-  } else {
-    detail::LinkNeighbourCells(grid, MakeGrowingLinker(grid, params), sets);
-  }
+  const auto tolerance = static_cast<double>(params.tolerance_m);
+  const FixedLinker linker{grid, static_cast<float>(tolerance * tolerance),
+                           tolerance * (1.0 + kSlack)};
+  detail::LinkNeighbourCells(grid, linker, sets);
 
   // Size and smallest cloud index of each set, accumulated on its root.
   std::vector<std::size_t> set_size(cells, 0);

@@ -23,8 +23,8 @@ struct EuclideanParams {
   /// Most points of a cluster; larger components are labelled kUnassigned (>= min_points).
   std::size_t max_points = std::numeric_limits<std::size_t>::max();
   /// Growth of the neighbour distance with range, metres per metre of the nearer point's range
-  /// (>= 0; 0 = PCL's fixed tolerance). Large values slow the search: it scans every cell within
-  /// the largest neighbour distance of the cloud.
+  /// (>= 0; 0 = PCL's fixed tolerance). Searched in range bands, each on a grid sized by its
+  /// own nearest tolerance (the same partition as one search over the whole cloud).
   float tolerance_growth_per_m = 0.0F;
 
   /// Throws std::invalid_argument naming the first bad field.

@@ -1,6 +1,10 @@
 #include "lidarclust/core/ground_regionwise.hpp"
 
+#include <cstddef>
 #include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "lidarclust/core/ground_regionwise_binned.hpp"
 #include "lidarclust/core/ground_regionwise_bins.hpp"
@@ -16,16 +20,48 @@ struct Workspace {
   std::vector<std::uint8_t> is_ground;
 };
 
+RegionGroundSummary Summarize(const detail::BinDecisions& decisions) {
+  RegionGroundSummary summary;
+  summary.bins = static_cast<std::uint32_t>(decisions.verdicts.size());
+  Eigen::Vector3d normal_sum = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean_sum = Eigen::Vector3d::Zero();
+  double weight_sum = 0.0;
+  constexpr float kRangeSq =
+      RegionGroundSummary::kRoadPlaneRangeM * RegionGroundSummary::kRoadPlaneRangeM;
+  for (std::size_t b = 0; b < decisions.verdicts.size(); ++b) {
+    const detail::BinPlane& plane = decisions.planes[b];
+    summary.fitted_bins += plane.valid ? 1 : 0;
+    if (decisions.verdicts[b] != detail::BinVerdict::kGround) continue;
+    ++summary.ground_bins;
+    if (decisions.reference[b] == 0 || !plane.valid) continue;
+    if (plane.mean.head<2>().squaredNorm() >= kRangeSq) continue;
+    ++summary.road_plane_bins;
+    const double w = plane.fitted_points;
+    normal_sum += w * plane.normal.cast<double>();
+    mean_sum += w * plane.mean.cast<double>();
+    weight_sum += w;
+  }
+  if (weight_sum > 0.0 && normal_sum.norm() > 0.0) {
+    const Eigen::Vector3d n = normal_sum.normalized();
+    const double d = -n.dot(mean_sum / weight_sum);
+    summary.road_plane_found = true;
+    summary.road_plane = Eigen::Vector4d(n.x(), n.y(), n.z(), d).cast<float>();
+  }
+  return summary;
+}
+
 }  // namespace
 
 GroundSegmentation SegmentGroundRegionwise(const PointCloud& cloud, const Indices& subset,
-                                           const RegionGroundParams& params) {
+                                           const RegionGroundParams& params,
+                                           RegionGroundSummary* summary) {
   params.Validate();
   const detail::ConcentricZoneGrid grid(params);
   thread_local Workspace workspace;
   detail::BinnedPoints& binned = workspace.binned;
   binned.Fill(grid, cloud, subset);
   const detail::BinDecisions decisions = detail::DecideBins(grid, binned, params);
+  if (summary != nullptr) *summary = Summarize(decisions);
 
   // The points of ground bins near or below their plane are ground (points far below are
   // reflections, which must not reach clustering either).

@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <string_view>
 
+#include <Eigen/Core>
+
 #include "lidarclust/core/ground.hpp"
 #include "lidarclust/core/point_cloud.hpp"
 
@@ -77,13 +79,37 @@ struct RegionGroundParams {
   void Validate() const;
 };
 
+/// What the region-wise model found in one scan, for reports (metrics.json, `lidarclust run`).
+struct RegionGroundSummary {
+  /// Bins of the concentric zone grid.
+  std::uint32_t bins = 0;
+  /// Bins with a fitted plane.
+  std::uint32_t fitted_bins = 0;
+  /// Bins accepted as ground.
+  std::uint32_t ground_bins = 0;
+  /// Ground bins flat enough to be a reference whose mean lies within kRoadPlaneRangeM of the
+  /// sensor (horizontally): the bins the road plane is made of.
+  std::uint32_t road_plane_bins = 0;
+  /// False when no bin qualified for the road plane.
+  bool road_plane_found = false;
+  /// The overall road plane near the sensor (n.x, n.y, n.z, d): |n| = 1, n.z > 0, n.p + d = 0,
+  /// n the fitted-point-weighted mean of those bins' normals, through their weighted mean
+  /// point. d is the sensor origin's height above that plane, metres.
+  Eigen::Vector4f road_plane = Eigen::Vector4f::Zero();
+
+  /// Horizontal range of the bins the road plane is made of, metres.
+  static constexpr float kRoadPlaneRangeM = 20.0F;
+};
+
 /// Splits the subset (increasing indices into cloud) into ground and non-ground. Points with a
 /// non-finite coordinate or outside [min_range_m, max_range_m) are non-ground; points under an
 /// accepted plane (reflections) are ground, so that clustering never sees them. Deterministic;
 /// keeps per-thread scratch storage for the largest subset seen (21 bytes a point) between
 /// calls. Throws std::invalid_argument for invalid params or a subset index outside the cloud.
+/// When `summary` is given, it is filled in as well.
 [[nodiscard]] GroundSegmentation SegmentGroundRegionwise(const PointCloud& cloud,
                                                          const Indices& subset,
-                                                         const RegionGroundParams& params);
+                                                         const RegionGroundParams& params,
+                                                         RegionGroundSummary* summary = nullptr);
 
 }  // namespace lidarclust

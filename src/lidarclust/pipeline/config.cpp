@@ -106,6 +106,10 @@ void Visit(V& v, ClusterOutlierParams& p) {
   v("min_cluster_points", p.min_cluster_points);
 }
 template <typename V>
+void Visit(V& v, GroundRemnantParams& p) {
+  v("radius_m", p.radius_m);
+}
+template <typename V>
 void Visit(V& v, DensityFilterParams& p) {
   v("drop_percentile", p.drop_percentile);
 }
@@ -131,6 +135,8 @@ void Visit(V& v, PipelineConfig& c) {
   v("euclidean", c.euclidean);
   v("dbscan", c.dbscan);
   v("range_image_clusters", c.range_image_clusters);
+  v("remnants_enabled", c.remnants_enabled);
+  v("remnants", c.remnants);
   v("outliers_enabled", c.outliers_enabled);
   v("outliers", c.outliers);
   v("density_enabled", c.density_enabled);
@@ -193,6 +199,7 @@ void PipelineConfig::Validate() const {
       range_image_clusters.Validate();
       break;
   }
+  if (remnants_enabled) remnants.Validate();
   if (outliers_enabled) outliers.Validate();
   if (density_enabled) density.Validate();
 }
@@ -217,13 +224,16 @@ PipelineConfig PresetConfig(std::string_view name) {
     // The combination that measured best (issue 4; tuned on KITTI object frames 0-9, checked on
     // frames 10-19, SemanticKITTI 00 frames 0-1 and Argoverse): region-wise ground with a
     // 0.15 m plane band, Euclidean clusters whose tolerance grows with range, no height crop,
-    // no outlier or density filter (both cut real objects), silhouette on a fixed sample.
+    // no outlier or density filter (both cut real objects), silhouette on a fixed sample; the
+    // ground points within 0.2 m of a cluster (tyres, sills in the ground band) given back to it.
     config.ground = GroundMethod::kRegionwise;
     config.regionwise.plane_distance_m = 0.15F;
     config.cluster = ClusterMethod::kEuclidean;
     config.standardize = false;
     config.euclidean.tolerance_m = 0.3F;
     config.euclidean.tolerance_growth_per_m = 0.015F;
+    config.remnants_enabled = true;
+    config.remnants.radius_m = 0.2F;
     config.outliers_enabled = false;
     config.density_enabled = false;
     config.validation.silhouette_sample_size = 10000;

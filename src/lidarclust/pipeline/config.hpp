@@ -12,6 +12,7 @@
 #include "lidarclust/core/euclidean_clustering.hpp"
 #include "lidarclust/core/ground_range_image.hpp"
 #include "lidarclust/core/ground_regionwise.hpp"
+#include "lidarclust/core/ground_remnants.hpp"
 #include "lidarclust/core/kmeans.hpp"
 #include "lidarclust/core/nearest_neighbors.hpp"
 #include "lidarclust/core/outlier_filter.hpp"
@@ -56,6 +57,10 @@ struct PipelineConfig {
   DbscanParams dbscan;
   /// Range-image clustering settings.
   RangeImageClusteringParams range_image_clusters;
+  /// Give the clusters the ground points touching them (tyres, sills inside the ground band).
+  bool remnants_enabled = false;
+  /// Ground remnant settings.
+  GroundRemnantParams remnants;
   /// Unassign points far from their cluster centre and clusters that are too small.
   bool outliers_enabled = true;
   /// Per-cluster outlier settings.

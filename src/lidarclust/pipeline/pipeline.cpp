@@ -9,6 +9,7 @@
 #include "lidarclust/core/euclidean_clustering.hpp"
 #include "lidarclust/core/ground_range_image.hpp"
 #include "lidarclust/core/ground_regionwise.hpp"
+#include "lidarclust/core/ground_remnants.hpp"
 #include "lidarclust/core/kmeans.hpp"
 #include "lidarclust/core/range_image_clustering.hpp"
 #include "lidarclust/core/standardize.hpp"
@@ -55,8 +56,13 @@ GroundSegmentation SegmentGround(const PointCloud& cloud, const Indices& subset,
       result.plane = std::move(fit);
       return ground;
     }
-    case GroundMethod::kRegionwise:
-      return SegmentGroundRegionwise(cloud, subset, config.regionwise);
+    case GroundMethod::kRegionwise: {
+      RegionGroundSummary summary;
+      GroundSegmentation ground =
+          SegmentGroundRegionwise(cloud, subset, config.regionwise, &summary);
+      result.regionwise = summary;
+      return ground;
+    }
     case GroundMethod::kRangeImage:
       return SegmentGroundRangeImage(cloud, subset, config.range_image_ground);
   }
@@ -170,6 +176,11 @@ PipelineResult RunPipeline(const PointCloud& cloud, const PipelineConfig& config
   Labels work_labels = ClusterNonGround(*work, ground.non_ground, config, result);
   for (const auto i : ground.ground) work_labels[i] = kGround;
   clock.Lap("cluster", ground.non_ground.size());
+
+  if (config.remnants_enabled) {
+    AttachGroundRemnants(*work, config.remnants, work_labels);
+    clock.Lap("remnants", ground.non_ground.size());
+  }
 
   if (config.outliers_enabled) {
     work_labels = RemoveClusterOutliers(*work, std::move(work_labels), config.outliers);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "lidarclust/core/cluster_summary.hpp"
+#include "lidarclust/core/ground_regionwise.hpp"
 #include "lidarclust/core/point_cloud.hpp"
 #include "lidarclust/pipeline/config.hpp"
 
@@ -35,6 +36,8 @@ struct PipelineResult {
   std::vector<ClusterInfo> clusters;
   /// The ground plane when a RANSAC/MSAC ground model ran and found one.
   std::optional<PlaneFitResult> plane;
+  /// What the region-wise ground model found (its road plane, bins), when it ran.
+  std::optional<RegionGroundSummary> regionwise;
   /// Number of ground points.
   std::size_t ground_points = 0;
   /// Internal validation indices of the final clusters, when enabled and defined.

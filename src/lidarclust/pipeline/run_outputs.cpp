@@ -85,7 +85,24 @@ nlohmann::json MetricsJson(const RunInput& input, const io::LoadedCloud& loaded,
     const auto& p = result.plane->plane;
     j["ground_plane"] = {{"coefficients", {p[0], p[1], p[2], p[3]}},
                          {"inliers", result.plane->inliers.size()},
-                         {"iterations", result.plane->iterations}};
+                         {"iterations", result.plane->iterations},
+                         {"source", "plane fit"}};
+  }
+  if (result.regionwise) {
+    const RegionGroundSummary& g = *result.regionwise;
+    nlohmann::json model = {{"bins", g.bins},
+                            {"fitted_bins", g.fitted_bins},
+                            {"ground_bins", g.ground_bins},
+                            {"road_plane_bins", g.road_plane_bins},
+                            {"road_plane_range_m", RegionGroundSummary::kRoadPlaneRangeM}};
+    if (g.road_plane_found) {
+      const auto& p = g.road_plane;
+      model["sensor_height_m"] = p[3];
+      j["ground_plane"] = {{"coefficients", {p[0], p[1], p[2], p[3]}},
+                           {"inliers", result.ground_points},
+                           {"source", "regionwise road plane"}};
+    }
+    j["ground_model"] = {{"regionwise", model}};
   }
   if (result.kmeans_inertia) j["kmeans_inertia"] = *result.kmeans_inertia;
   if (result.indices) {
