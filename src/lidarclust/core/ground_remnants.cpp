@@ -22,6 +22,8 @@ inline std::int64_t FloorToInt(double v) {
   const auto i = static_cast<std::int64_t>(v);
   return i - (static_cast<double>(i) > v ? 1 : 0);
 }
+// Columns of the one-bit occupancy at most (2^30 bits: 128 MB would be too much; 2^28 = 32 MB).
+constexpr std::int64_t kMaxFineColumns = std::int64_t{1} << 28;
 // Margin on the height filter, metres.
 constexpr float kHeightSlackM = 1e-3F;
 // Coarse cells (and height-map squares) at most (beyond it, every ground point looks its columns
@@ -137,8 +139,23 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     }
     return false;
   };
+  // One bit per column (when the grid is small enough), so that empty columns need no search.
+  const bool fine = nx * ny <= kMaxFineColumns;
+  std::vector<std::uint64_t> column_bits(fine ? static_cast<std::size_t>((nx * ny >> 6) + 1) : 0,
+                                         0);
+  if (fine) {
+    for (std::uint32_t k = 0; k < grid.ColumnCount(); ++k) {
+      const detail::CellCoord c = grid.ColumnCoord(k);
+      const auto bit = static_cast<std::uint64_t>(c.x * ny + c.y);
+      column_bits[bit >> 6] |= std::uint64_t{1} << (bit & 63U);
+    }
+  }
   const auto column = [&](std::int64_t cx, std::int64_t cy) {
     if (cx < 0 || cy < 0 || cx >= nx || cy >= ny) return detail::CellGrid::kNoColumn;
+    if (fine) {
+      const auto bit = static_cast<std::uint64_t>(cx * ny + cy);
+      if ((column_bits[bit >> 6] >> (bit & 63U) & 1U) == 0) return detail::CellGrid::kNoColumn;
+    }
     return grid.FindColumn(cx, cy);
   };
   const float radius_sq = params.radius_m * params.radius_m;
