@@ -37,4 +37,24 @@ if(TARGET test_fusion)
   target_link_libraries(test_fusion PRIVATE lidarclust_eval)
 endif()
 lidarclust_add_test_program(viz lidarclust_viz)
-lidarclust_add_test_program(cli lidarclust_io)
+lidarclust_add_test_program(cli lidarclust_pipeline)
+
+# Huge clouds (tests/limits): limits_probe runs one size per process; test_limits drives it.
+# The 100-million-point case carries the label `large` (minutes, ~8 GB):
+#   ctest --test-dir build -L large      # only it;   ctest -LE large   # everything else
+add_executable(limits_probe limits/limits_probe.cpp)
+target_link_libraries(limits_probe PRIVATE lidarclust_io)
+target_compile_options(limits_probe PRIVATE ${LIDARCLUST_WARNINGS})
+add_executable(test_limits limits/limits_test.cpp)
+target_link_libraries(test_limits PRIVATE nlohmann_json::nlohmann_json GTest::gtest
+                                          GTest::gtest_main)
+target_compile_options(test_limits PRIVATE ${LIDARCLUST_WARNINGS})
+target_compile_definitions(test_limits PRIVATE
+                           LIDARCLUST_LIMITS_PROBE="$<TARGET_FILE:limits_probe>")
+add_dependencies(test_limits limits_probe)
+add_test(NAME Limits.TenMillionPoints
+         COMMAND test_limits --gtest_filter=Limits.TenMillion*)
+add_test(NAME Limits.HundredMillionPoints
+         COMMAND test_limits --gtest_filter=Limits.HundredMillion*)
+set_tests_properties(Limits.TenMillionPoints PROPERTIES TIMEOUT 900)
+set_tests_properties(Limits.HundredMillionPoints PROPERTIES TIMEOUT 3600 LABELS large)

@@ -6,13 +6,16 @@
 
 #include <chrono>
 #include <memory>
+#include <thread>
 
 #include "commands.hpp"
 #include "config_options.hpp"
 #include "lidarclust/eval/batch.hpp"
 #include "lidarclust/eval/report_json.hpp"
 #include "lidarclust/io/atomic_file.hpp"
+#include "lidarclust/pipeline/memory_estimate.hpp"
 #include "lidarclust/pipeline/run_outputs.hpp"
+#include "memory_limit.hpp"
 
 namespace lidarclust::cli {
 namespace {
@@ -23,6 +26,7 @@ struct BatchOptions {
   std::string shard = "0/1";
   std::string frames = "all";
   int threads = 0;
+  std::uint64_t max_memory = 0;
   bool no_progress = false;
   ConfigOptions config;
 };
@@ -80,6 +84,14 @@ int RunBatchCommand(const BatchOptions& o) {
   const eval::Dataset dataset = eval::DiscoverDataset(o.input);
   const auto selected = eval::SelectFrames(dataset, eval::ParseFrameSelection(o.frames));
   const auto frames = eval::ShardFrames(selected, shard);
+  if (o.max_memory > 0) {
+    // Frames run in parallel, one per thread: that many clouds are held at once.
+    std::vector<std::filesystem::path> scans;
+    for (const auto& frame : frames) scans.push_back(frame.scan);
+    const auto at_once = o.threads > 0 ? static_cast<std::size_t>(o.threads)
+                                       : std::max(1U, std::thread::hardware_concurrency());
+    CheckMemoryLimit(scans, PipelineBytesPerPoint(config), at_once, o.max_memory);
+  }
   if (!o.no_progress) {
     fmt::print(stderr, "{}: {} frames, shard {}/{}: {} frames into {}\n", o.input, selected.size(),
                shard.index, shard.count, frames.size(), o.out);
@@ -134,6 +146,7 @@ Command AddBatchCommand(CLI::App& app) {
   sub->add_option("--frames", o->frames, "Frame numbers, e.g. 0-99 (default: all)");
   sub->add_flag("--no-progress", o->no_progress, "No progress line on stderr");
   AddThreadsOption(*sub, o->threads);
+  AddMaxMemoryOption(*sub, o->max_memory);
   AddConfigOptions(*sub, o->config);
   sub->footer(
       "Frames with a .done marker are skipped, so a killed run is resumed by running it again.\n"

@@ -21,6 +21,8 @@
 #include "lidarclust/io/atomic_file.hpp"
 #include "lidarclust/io/config_file.hpp"
 #include "lidarclust/pipeline/config.hpp"
+#include "lidarclust/pipeline/memory_estimate.hpp"
+#include "memory_limit.hpp"
 
 namespace lidarclust::cli {
 namespace {
@@ -33,6 +35,7 @@ struct EvalOptions {
   std::vector<std::string> overrides;
   bool no_indices = false;
   int threads = 0;
+  std::uint64_t max_memory = 0;
   std::string frames = "all";
   std::string json;
   bool per_frame = false;
@@ -252,7 +255,16 @@ void AddEvalCommand(CLI::App& app) {
       "  lidarclust eval ../shared/data/kitti_object --fusion --oracle --detector "
       "../shared/data/models/yolox_nano/yolox_nano.onnx --frames 0-19");
   AddFusionEvalOptions(*sub, o->fusion);
+  AddMaxMemoryOption(*sub, o->max_memory);
   sub->callback([o] {
+    if (o->max_memory > 0) {
+      // Frames are evaluated one at a time.
+      std::vector<std::filesystem::path> scans;
+      const auto frames = eval::SelectFrames(eval::DiscoverDataset(o->dataset),
+                                             eval::ParseFrameSelection(o->frames));
+      for (const auto& frame : frames) scans.push_back(frame.scan);
+      CheckMemoryLimit(scans, MaxPipelineBytesPerPoint(), 1, o->max_memory);
+    }
     if (o->fusion.enabled) {
       RunFusionEval(o->dataset, o->frames, o->json, o->per_frame, o->threads, o->fusion);
     } else {

@@ -15,6 +15,8 @@
 #include "lidarclust/fusion/fusion_outputs.hpp"
 #include "lidarclust/io/cloud_file.hpp"
 #include "lidarclust/io/kitti_object.hpp"
+#include "lidarclust/pipeline/memory_estimate.hpp"
+#include "memory_limit.hpp"
 
 namespace lidarclust::cli {
 namespace {
@@ -33,6 +35,7 @@ struct FuseOptions {
   float shrink = 0.0F;
   std::string out = "lidarclust-fuse";
   int threads = 0;
+  std::uint64_t max_memory = 0;
   bool quiet = false;
 };
 
@@ -99,6 +102,7 @@ int Fuse(const FuseOptions& o) {
                                                     o.threads);
     cv::setNumThreads(o.threads);
   }
+  CheckMemoryLimit({o.scan}, MaxPipelineBytesPerPoint(), 1, o.max_memory);
   const io::LoadedCloud loaded = io::ReadCloud(o.scan);
   const io::KittiObjectCalib calib = io::ReadKittiObjectCalib(o.calib);
   const cv::Mat image = cv::imread(o.image, cv::IMREAD_COLOR);
@@ -156,6 +160,7 @@ Command AddFuseCommand(CLI::App& app) {
   fuse->add_option("-o,--out", o->out, "Output folder")->default_val(o->out);
   fuse->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
   AddThreadsOption(*fuse, o->threads);
+  AddMaxMemoryOption(*fuse, o->max_memory);
   fuse->footer(
       "Examples:\n"
       "  D=../shared/data/kitti_object\n"

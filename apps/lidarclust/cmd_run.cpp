@@ -8,8 +8,10 @@
 #include "commands.hpp"
 #include "config_options.hpp"
 #include "lidarclust/io/cloud_file.hpp"
+#include "lidarclust/pipeline/memory_estimate.hpp"
 #include "lidarclust/pipeline/run_outputs.hpp"
 #include "lidarclust/viz/run_renders.hpp"
+#include "memory_limit.hpp"
 #include "report.hpp"
 #include "sample.hpp"
 
@@ -20,6 +22,7 @@ struct RunOptions {
   std::string scan;
   std::string out = "lidarclust-out";
   int threads = 0;
+  std::uint64_t max_memory = 0;
   std::size_t table_rows = 20;
   bool quiet = false;
   bool render = false;
@@ -36,6 +39,7 @@ int Run(const RunOptions& options) {
   RunInput input;
   input.path = options.scan.empty() ? DefaultSampleScan() : std::filesystem::path(options.scan);
   input.frame = input.path.stem().string();
+  CheckMemoryLimit({input.path}, PipelineBytesPerPoint(config), 1, options.max_memory);
   const io::LoadedCloud loaded = io::ReadCloud(input.path);
   if (loaded.cloud.empty()) {
     throw std::runtime_error(input.path.string() + ": the scan holds no finite point");
@@ -79,6 +83,7 @@ Command AddRunCommand(CLI::App& app) {
                 "Also write the study's pictures (01_raw.png ... 06_zoom.png, "
                 "points_vs_distance.png; camera overlays for a KITTI frame)");
   AddThreadsOption(*run, options->threads);
+  AddMaxMemoryOption(*run, options->max_memory);
   AddConfigOptions(*run, options->config);
   return {run, [options] { return Run(*options); }};
 }

@@ -1,5 +1,6 @@
-// `lidarclust batch` end to end: killed with SIGKILL and run again, it ends with exactly the
-// files of an uninterrupted run; shards together cover every frame once.
+// `lidarclust batch` end to end: killed with SIGKILL (once after a frame, then again and again at
+// seeded random moments) and run again, it ends with exactly the files of an uninterrupted run;
+// shards together cover every frame once; many processes on one folder leave every file whole.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -11,7 +12,9 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <algorithm>
 #include <map>
+#include <random>
 #include <set>
 #include <string>
 #include <thread>
@@ -85,6 +88,34 @@ std::size_t DoneMarkers(const fs::path& dir) {
   return n;
 }
 
+/// The output files that exist, by name, without the missing ones (no expectations).
+std::map<std::string, std::string> PresentOutputs(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const char* frame : kFrames) {
+    for (const char* suffix : {".pred", ".clusters.csv", ".clusters.json"}) {
+      const fs::path p = dir / (std::string(frame) + suffix);
+      if (fs::exists(p)) files[p.filename().string()] = io::ReadWholeFile(p);
+    }
+  }
+  return files;
+}
+
+/// Files left under temporary names (`<name>.tmp-<pid>`).
+std::size_t Temporaries(const fs::path& dir) {
+  std::size_t n = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    n += entry.path().filename().string().find(".tmp-") != std::string::npos ? 1 : 0;
+  }
+  return n;
+}
+
+/// Waits for a started batch; true when it was killed by a signal.
+bool WaitKilled(pid_t child) {
+  int status = 0;
+  EXPECT_EQ(waitpid(child, &status, 0), child);
+  return WIFSIGNALED(status);
+}
+
 TEST(CliBatch, KilledRunResumesToTheFilesOfAnUninterruptedRun) {
   const fs::path reference = FreshDir("reference");
   ASSERT_EQ(Batch(reference, {"--threads", "1"}), 0);
@@ -98,9 +129,7 @@ TEST(CliBatch, KilledRunResumesToTheFilesOfAnUninterruptedRun) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   ASSERT_EQ(kill(child, SIGKILL), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(child, &status, 0), child);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the batch finished before it was killed";
+  ASSERT_TRUE(WaitKilled(child)) << "the batch finished before it was killed";
   const std::size_t done = DoneMarkers(out);
   ASSERT_GE(done, 1U);
   ASSERT_LT(done, 6U);
@@ -108,9 +137,70 @@ TEST(CliBatch, KilledRunResumesToTheFilesOfAnUninterruptedRun) {
   ASSERT_EQ(Batch(out, {"--threads", "2"}), 0);
   EXPECT_EQ(DoneMarkers(out), 6U);
   EXPECT_EQ(Outputs(out), Outputs(reference));
+  EXPECT_EQ(Temporaries(out), 0U);
   const auto summary = nlohmann::json::parse(io::ReadWholeFile(out / "summary.json"));
   EXPECT_EQ(summary.at("skipped").size(), done);
   EXPECT_EQ(summary.at("written").size(), 6U - done);
+}
+
+TEST(CliBatch, KilledAtRandomMomentsAgainAndAgainItResumesToTheSameFiles) {
+  const fs::path reference = FreshDir("random_kill_reference");
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(Batch(reference, {"--threads", "2"}), 0);
+  const auto full_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                           std::chrono::steady_clock::now() - start)
+                           .count();
+  const auto want = Outputs(reference);
+
+  // Seeded kill delays between 0 and the length of an uninterrupted run: some kills land
+  // during the start-up, some mid-frame, some between two frames' files.
+  std::mt19937 random(20261215);
+  std::uniform_int_distribution<long> delay_ms(0, std::max<long>(1, full_ms));
+  const fs::path out = FreshDir("random_kill");
+  int killed_mid_run = 0;
+  for (int round = 0; round < 8 && DoneMarkers(out) < 6; ++round) {
+    pid_t child = 0;
+    (void)Batch(out, {"--threads", round % 2 == 0 ? "2" : "1"}, &child);
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(random)));
+    kill(child, SIGKILL);
+    const bool killed = WaitKilled(child);
+    const std::size_t done = DoneMarkers(out);
+    killed_mid_run += killed && done < 6 ? 1 : 0;
+    // Whatever the moment, every file under its final name is whole and right.
+    for (const auto& [name, bytes] : PresentOutputs(out)) {
+      EXPECT_EQ(bytes, want.at(name)) << name << " after kill " << round;
+    }
+  }
+  EXPECT_GE(killed_mid_run, 3);
+  ASSERT_EQ(Batch(out, {"--threads", "2"}), 0);
+  EXPECT_EQ(DoneMarkers(out), 6U);
+  EXPECT_EQ(Outputs(out), want);
+  EXPECT_EQ(Temporaries(out), 0U);
+}
+
+TEST(CliBatch, ManyProcessesAndThreadsOnOneFolderLeaveEveryFileWhole) {
+  const fs::path reference = FreshDir("many_reference");
+  ASSERT_EQ(Batch(reference, {"--threads", "1"}), 0);
+  const fs::path out = FreshDir("many");
+  // Four shards and two whole runs over the same frames at once, each with two threads.
+  std::vector<pid_t> children;
+  for (const std::string& shard : {"0/4", "1/4", "2/4", "3/4", "0/1", "0/1"}) {
+    pid_t child = 0;
+    (void)Batch(out, {"--shard", shard, "--threads", "2"}, &child);
+    children.push_back(child);
+  }
+  for (const pid_t child : children) {
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  }
+  EXPECT_EQ(DoneMarkers(out), 6U);
+  EXPECT_EQ(Outputs(out), Outputs(reference));
+  EXPECT_EQ(Temporaries(out), 0U);
+  for (const char* frame : kFrames) {
+    const auto done = nlohmann::json::parse(io::ReadWholeFile(out / (std::string(frame) + ".done")));
+    EXPECT_EQ(done.at("frame"), frame);
+  }
 }
 
 TEST(CliBatch, ShardsCoverEveryFrameOnceInOneFolder) {

@@ -3,10 +3,12 @@
 #include <fmt/core.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <signal.h>
 #include <tbb/task_arena.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -63,7 +65,16 @@ void WriteFrame(const fs::path& out_dir, const FrameRef& frame, const FrameOutpu
       nlohmann::ordered_json{{"frame", frame.id}, {"files", files}}.dump() + "\n");
 }
 
-/// Removes temporary files (`<name>.tmp-<pid>`) a killed run left for the frames about to be
+/// True when `pid` (the digits after ".tmp-") names a running process of this machine: a batch
+/// writing the same frame right now, whose file must not be pulled away from under it.
+bool WriterIsAlive(const std::string& pid_text) {
+  int pid = 0;
+  const auto [ptr, ec] = std::from_chars(pid_text.data(), pid_text.data() + pid_text.size(), pid);
+  if (ec != std::errc() || ptr != pid_text.data() + pid_text.size() || pid <= 0) return false;
+  return ::kill(pid, 0) == 0 || errno == EPERM;
+}
+
+/// Removes temporary files (`<name>.tmp-<pid>`, the pid no longer running) a killed run left for the frames about to be
 /// redone. Frames of other shards are never touched, so shards may share one folder.
 void RemoveStaleTemporaries(const fs::path& out_dir, const std::vector<const FrameRef*>& todo) {
   std::set<fs::path> prefixes;
@@ -71,7 +82,8 @@ void RemoveStaleTemporaries(const fs::path& out_dir, const std::vector<const Fra
   std::error_code ec;
   for (fs::recursive_directory_iterator it(out_dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    if (name.find(".tmp-") == std::string::npos) continue;
+    const std::size_t tmp = name.find(".tmp-");
+    if (tmp == std::string::npos || WriterIsAlive(name.substr(tmp + 5))) continue;
     const std::string full = it->path().string();
     for (std::size_t dot = full.find('.', full.size() - name.size()); dot != std::string::npos;
          dot = full.find('.', dot + 1)) {
