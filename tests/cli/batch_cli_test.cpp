@@ -184,7 +184,7 @@ TEST(CliBatch, ManyProcessesAndThreadsOnOneFolderLeaveEveryFileWhole) {
   const fs::path out = FreshDir("many");
   // Four shards and two whole runs over the same frames at once, each with two threads.
   std::vector<pid_t> children;
-  for (const std::string& shard : {"0/4", "1/4", "2/4", "3/4", "0/1", "0/1"}) {
+  for (const char* shard : {"0/4", "1/4", "2/4", "3/4", "0/1", "0/1"}) {
     pid_t child = 0;
     (void)Batch(out, {"--shard", shard, "--threads", "2"}, &child);
     children.push_back(child);

@@ -27,25 +27,31 @@ class MaxMemory : public ::testing::Test {
     dir_ = fs::temp_directory_path() / "lidarclust_max_memory";
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "scans");
-    // A denser scan of about a million points: the sample eight times, shifted by 1 cm.
+    big_ = dir_ / "scans" / "000001.bin";
+    WriteDenseScan(big_, 8);
+    fs::copy_file(SampleScan(), dir_ / "scans" / "000000.bin");
+  }
+
+  /// The sample `copies` times, each shifted by 1 cm: a denser scan of copies x 122,000 points.
+  static void WriteDenseScan(const fs::path& path, int copies) {
     const PointCloud sample = io::ReadKittiBin(SampleScan()).cloud;
     PointCloud big;
-    for (int copy = 0; copy < 8; ++copy) {
+    for (int copy = 0; copy < copies; ++copy) {
       for (std::size_t i = 0; i < sample.size(); ++i) {
-        big.points.push_back(sample.points[i] + Point3f(0.01F * copy, 0.0F, 0.0F));
+        big.points.push_back(sample.points[i] + Point3f(0.01F * copy, 0.003F * copy, 0.0F));
         big.intensity.push_back(sample.intensity[i]);
       }
     }
-    big_ = dir_ / "scans" / "000001.bin";
-    io::WriteKittiBin(big_, big);
-    fs::copy_file(SampleScan(), dir_ / "scans" / "000000.bin");
+    io::WriteKittiBin(path, big);
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  /// The estimate for `scan` under the default preset, bytes.
+  /// The estimate for `scan` under the default preset without the indices (--no-indices),
+  /// bytes.
   static std::uint64_t Estimate(const fs::path& scan) {
-    return EstimatePeakBytes(io::PeekCloudFileSize(scan),
-                             PipelineBytesPerPoint(PresetConfig("default")));
+    PipelineConfig config = PresetConfig("default");
+    config.indices_enabled = false;
+    return EstimatePeakBytes(io::PeekCloudFileSize(scan), PipelineBytesPerPoint(config));
   }
 
   fs::path dir_;
@@ -53,30 +59,34 @@ class MaxMemory : public ::testing::Test {
 };
 
 TEST_F(MaxMemory, RunRefusesBeforeLoadingAndRunsWithinTheEstimate) {
-  const std::uint64_t estimate = Estimate(big_);
+  // 9.8 million points: the per-point figures, not the program's base, make the estimate.
+  const fs::path huge = dir_ / "huge.bin";
+  WriteDenseScan(huge, 80);
+  const std::uint64_t estimate = Estimate(huge);
   // The estimate grows with the points: the scan of 8x the points needs several times more.
-  EXPECT_GT(estimate - kBaseBytes, 6 * (Estimate(SampleScan()) - kBaseBytes));
+  EXPECT_GT(estimate - kBaseBytes, 6 * (Estimate(big_) - kBaseBytes));
 
   const fs::path out = dir_ / "refused";
-  const auto refused = Cli({"run", big_.string(), "--out", out.string(), "--no-indices",
+  const auto refused = Cli({"run", huge.string(), "--out", out.string(), "--no-indices",
                             "--max-memory", std::to_string(estimate - 1)});
   EXPECT_EQ(refused.exit_code, 1) << refused.out;
   EXPECT_EQ(testing::Lines(refused.out), 1U) << refused.out;
-  EXPECT_NE(refused.out.find(big_.string() + ": needs about "), std::string::npos) << refused.out;
+  EXPECT_NE(refused.out.find(huge.string() + ": needs about "), std::string::npos) << refused.out;
   EXPECT_NE(refused.out.find("above --max-memory"), std::string::npos) << refused.out;
   EXPECT_FALSE(fs::exists(out));
-  // Refused from the header alone: far less memory than loading would take.
-  EXPECT_LT(refused.peak_rss_bytes, static_cast<long long>(fs::file_size(big_)));
 
   const fs::path ran = dir_ / "ran";
-  const auto ok = Cli({"run", big_.string(), "--out", ran.string(), "--no-indices", "--quiet",
+  const auto ok = Cli({"run", huge.string(), "--out", ran.string(), "--no-indices", "--quiet",
                        "--max-memory", std::to_string(estimate)});
   ASSERT_EQ(ok.exit_code, 0) << ok.out;
   EXPECT_TRUE(fs::exists(ran / "clusters.csv"));
   // The estimate is an upper bound of what the run used.
   EXPECT_LE(ok.peak_rss_bytes, static_cast<long long>(estimate));
+  // The refusal read the header alone: it peaked below the run by more than the file's size.
+  EXPECT_LT(refused.peak_rss_bytes,
+            ok.peak_rss_bytes - static_cast<long long>(fs::file_size(huge)));
   std::printf("points %llu: estimate %llu bytes, peak %lld bytes\n",
-              static_cast<unsigned long long>(io::PeekCloudFileSize(big_).points),
+              static_cast<unsigned long long>(io::PeekCloudFileSize(huge).points),
               static_cast<unsigned long long>(estimate), ok.peak_rss_bytes);
 }
 

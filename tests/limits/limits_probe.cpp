@@ -8,8 +8,8 @@
 // The scene is a grid of 2 m x 2 m tiles. Each tile holds a 20 x 20 ground lattice at z = 0.05 m
 // and one solid cube of 8 x 8 x 8 points (0.7 m wide, from z = 0.55 m), both at a 0.1 m pitch
 // offset by 0.05 m so that no point lies on a 0.5 m voxel boundary. Known answers: one cluster
-// of 512 points per tile with the cube's box, 16 ground voxels and 8 cube voxels per tile at a
-// 0.5 m leaf, and every ground point (and no cube point) within the plane's 0.2 m threshold.
+// of 512 points per tile with the cube's box, 16 ground voxels (25 points each) and 8 cube
+// voxels (4 x 4 x 5 or 4 x 4 x 3 points) per tile at a 0.5 m leaf, and every ground point (and no cube point) within the plane's 0.2 m threshold.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -171,8 +171,8 @@ int main(int argc, char** argv) {
       check(voxels.centroids.size() == 24 * grid.tiles,
             std::to_string(voxels.centroids.size()) + " voxels, expected 24 per tile");
       check(std::all_of(voxels.points_per_voxel.begin(), voxels.points_per_voxel.end(),
-                        [](std::uint32_t c) { return c == 25 || c == 64; }),
-            "a voxel holds neither 25 ground nor 64 cube points");
+                        [](std::uint32_t c) { return c == 25 || c == 80 || c == 48; }),
+            "a voxel holds neither 25 ground nor 80 or 48 cube points");
     }
     stage("voxel");
 

@@ -145,9 +145,10 @@ PointCloud FarAway() {
 TEST(EdgeInputs, CoordinatesOfTenMillionMetres) {
   const PointCloud far = FarAway();
   for (const auto method : {ClusterMethod::kEuclidean, ClusterMethod::kDbscan}) {
+    SCOPED_TRACE(static_cast<int>(method));
     PipelineConfig config = Bare(method);
     config.euclidean.tolerance_m = 1.5F;
-    config.dbscan.eps_m = 1.5F;
+    config.dbscan.eps_m = 2.1F;  // 1 m grid: 13 points within 2.1 m, at least 10 needed
     const PipelineResult r = RunPipeline(far, config);
     ASSERT_EQ(r.clusters.size(), 2U);
     EXPECT_EQ(r.clusters[0].num_points, 100U);
@@ -166,10 +167,14 @@ TEST(EdgeInputs, CoordinatesOfTenMillionMetres) {
   voxel.voxel.leaf_size_m = 0.1F;
   EXPECT_EQ(RunPipeline(far, voxel).clusters.size(), 2U);
   // Both presets: the default's tolerance grows with range (0.015 m per m: 200 km there), so
-  // the two grids are one cluster; the study's K-means makes its 200 clusters of 200 points.
+  // the two grids are one cluster; the study's plane takes every point of the flat grids as
+  // ground, leaving K-means nothing to cluster.
   const PipelineResult d = RunPipeline(far, PresetConfig("default"));
-  EXPECT_EQ(d.labels.size(), 200U);
-  EXPECT_THROW((void)RunPipeline(far, PresetConfig("study")), std::invalid_argument);
+  ASSERT_EQ(d.clusters.size(), 1U);
+  EXPECT_EQ(d.clusters[0].num_points, 200U);
+  const PipelineResult s = RunPipeline(far, PresetConfig("study"));
+  EXPECT_EQ(s.ground_points, 200U);
+  EXPECT_TRUE(s.clusters.empty());
 }
 
 TEST(EdgeInputs, VoxelSizesOfANanometreAndAMillionKilometres) {
@@ -212,8 +217,12 @@ TEST(EdgeInputs, MoreClustersThanPointsNamesTheSetting) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("num_clusters"), std::string::npos) << e.what();
   }
+  // k = n: every point its own cluster; the validation indices are undefined, not an error.
   config.kmeans.num_clusters = 50;
-  EXPECT_EQ(RunPipeline(few, config).clusters.size(), 50U);
+  const PipelineResult r = RunPipeline(few, config);
+  EXPECT_EQ(r.clusters.size(), 50U);
+  EXPECT_FALSE(r.indices.has_value());
+  EXPECT_NE(r.indices_note.find("undefined"), std::string::npos);
 }
 
 }  // namespace

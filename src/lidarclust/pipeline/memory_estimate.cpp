@@ -6,33 +6,31 @@
 namespace lidarclust {
 
 std::uint64_t PipelineBytesPerPoint(const PipelineConfig& config) {
-  // Kept between stages: labels, the region-of-interest and non-ground index lists, the output
-  // labels of the file (4 bytes each).
-  std::uint64_t kept = 16;
-  // The largest stage. Measured peaks (BENCHMARK.md "Limits") with a margin of about 1.5.
-  std::uint64_t stage = 0;
+  // Measured peak resident bytes per point above the loaded cloud (BENCHMARK.md "Limits":
+  // `lidarclust run` on a 9.8-million-point scan), times about 1.25, rounded up to 16.
+  std::uint64_t bytes = 0;
   switch (config.cluster) {
     case ClusterMethod::kEuclidean:
-      stage = 48;  // cell keys and order (12), union-find parents (4), point copies (12)
+      bytes = 64;  // measured 52: cell keys and order, union-find parents, labels, index lists
       break;
     case ClusterMethod::kDbscan:
-      stage = 64;  // as Euclidean, plus neighbour counts and core flags
+      bytes = 64;  // measured 49
       break;
     case ClusterMethod::kKMeans:
-      stage = 48;  // standardised points (12), labels, distances, the best run's labels
+      bytes = 80;  // measured 60 (study preset): standardised copies, labels, distances
       break;
     case ClusterMethod::kRangeImage:
-      stage = 48;  // the image's cells and the per-point pixel
+      bytes = 48;  // measured 30 (with the range-image ground)
       break;
   }
-  if (config.voxel_enabled) kept += 4;  // voxel of each point
-  stage = std::max<std::uint64_t>(stage, 24);  // the voxel grid's keys and sort buffer
-  return kept + stage;
+  // The validation indices copy the clustered points and build a k-d tree (measured 55).
+  if (config.indices_enabled) bytes += 72;
+  return bytes;
 }
 
 std::uint64_t MaxPipelineBytesPerPoint() {
   PipelineConfig config;
-  config.voxel_enabled = true;
+  config.indices_enabled = true;
   std::uint64_t most = 0;
   for (const ClusterMethod method : {ClusterMethod::kKMeans, ClusterMethod::kEuclidean,
                                      ClusterMethod::kDbscan, ClusterMethod::kRangeImage}) {

@@ -18,11 +18,12 @@ inline constexpr std::uint64_t kLoadedBytesPerPoint = 20;
 /// Resident bytes of the program itself (code, libraries, thread pools), whatever the cloud.
 inline constexpr std::uint64_t kBaseBytes = std::uint64_t{96} << 20;
 
-/// Working bytes per point of the pipeline's stages under `config` (the largest stage, with the
-/// labels and index lists the pipeline keeps between stages), on top of the loaded cloud.
+/// Working bytes per point of the pipeline under `config` on top of the loaded cloud: the
+/// clustering method's, plus the validation indices' when enabled (a voxel grid only lowers
+/// it, so it is not counted).
 [[nodiscard]] std::uint64_t PipelineBytesPerPoint(const PipelineConfig& config);
 
-/// The largest PipelineBytesPerPoint over every clustering method, voxel grid on: for commands
+/// The largest PipelineBytesPerPoint over every clustering method, indices on: for commands
 /// that run several methods (eval) or their own (fuse).
 [[nodiscard]] std::uint64_t MaxPipelineBytesPerPoint();
 

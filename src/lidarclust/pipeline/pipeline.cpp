@@ -132,6 +132,10 @@ void ComputeIndices(const PointCloud& cloud, const PipelineConfig& config, Pipel
     result.indices_note = "fewer than two clusters: the indices are undefined";
     return;
   }
+  if (result.clusters.size() >= points.size()) {
+    result.indices_note = "as many clusters as clustered points: the indices are undefined";
+    return;
+  }
   if (config.indices_standardized) points = Standardizer::Fit(points).Transform(points);
   result.indices = ComputeValidationIndices(points, labels, config.validation);
 }
