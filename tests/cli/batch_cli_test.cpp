@@ -9,10 +9,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <algorithm>
 #include <map>
 #include <random>
 #include <set>
@@ -198,7 +198,8 @@ TEST(CliBatch, ManyProcessesAndThreadsOnOneFolderLeaveEveryFileWhole) {
   EXPECT_EQ(Outputs(out), Outputs(reference));
   EXPECT_EQ(Temporaries(out), 0U);
   for (const char* frame : kFrames) {
-    const auto done = nlohmann::json::parse(io::ReadWholeFile(out / (std::string(frame) + ".done")));
+    const auto done =
+        nlohmann::json::parse(io::ReadWholeFile(out / (std::string(frame) + ".done")));
     EXPECT_EQ(done.at("frame"), frame);
   }
 }

@@ -21,10 +21,9 @@ using testing::Cli;
 class EdgeInputsCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("lidarclust_edge_" + std::string(::testing::UnitTest::
-                                                                 GetInstance()
-                                                                     ->current_test_info()
-                                                                     ->name()));
+    dir_ = fs::temp_directory_path() /
+           ("lidarclust_edge_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -123,8 +122,8 @@ TEST_F(EdgeInputsCli, TenMillionMetresAway) {
 TEST_F(EdgeInputsCli, NanometreVoxelsAreAClearErrorAndHugeOnesRun) {
   const fs::path scan = testing::SampleDir() / "kitti/velodyne/000008.bin";
   ExpectRefused(Run(scan, {"--voxel", "1e-9"}), "leaf_size_m");
-  const auto r = Run(scan, {"--voxel", "1e9", "--ground", "none", "--set",
-                            "euclidean.min_points=1", "--no-indices"});
+  const auto r = Run(scan, {"--voxel", "1e9", "--ground", "none", "--set", "euclidean.min_points=1",
+                            "--no-indices"});
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_GE(ClusterRows(), 1U);
   EXPECT_LE(ClusterRows(), 8U);

@@ -110,9 +110,9 @@ TEST_F(MaxMemory, BatchCountsTheFramesHeldAtOnce) {
   const std::uint64_t one = Estimate(big_);
   const std::string limit = std::to_string(one + one / 2);
   const fs::path out = dir_ / "batch";
-  const auto refused = Cli({"batch", (dir_ / "scans").string(), "--out", out.string(),
-                            "--no-progress", "--no-indices", "--threads", "2", "--max-memory",
-                            limit});
+  const auto refused =
+      Cli({"batch", (dir_ / "scans").string(), "--out", out.string(), "--no-progress",
+           "--no-indices", "--threads", "2", "--max-memory", limit});
   EXPECT_EQ(refused.exit_code, 1) << refused.out;
   EXPECT_NE(refused.out.find("2 frames at once"), std::string::npos) << refused.out;
   EXPECT_FALSE(fs::exists(out));
@@ -125,8 +125,8 @@ TEST_F(MaxMemory, BatchCountsTheFramesHeldAtOnce) {
 TEST_F(MaxMemory, EvalAndFuseRefuseTooLargeScans) {
   const fs::path kitti = testing::SharedDataDir() / "kitti_object";
   const fs::path json = dir_ / "eval.json";
-  const auto eval = Cli({"eval", kitti.string(), "--frames", "8", "--method", "default",
-                         "--json", json.string(), "--max-memory", "50M"});
+  const auto eval = Cli({"eval", kitti.string(), "--frames", "8", "--method", "default", "--json",
+                         json.string(), "--max-memory", "50M"});
   EXPECT_EQ(eval.exit_code, 1) << eval.out;
   EXPECT_NE(eval.out.find("000008.bin: needs about"), std::string::npos) << eval.out;
   EXPECT_FALSE(fs::exists(json));
@@ -135,11 +135,10 @@ TEST_F(MaxMemory, EvalAndFuseRefuseTooLargeScans) {
   EXPECT_EQ(eval_ok.exit_code, 0) << eval_ok.out;
 
   const fs::path out = dir_ / "fuse";
-  const auto fuse =
-      Cli({"fuse", (kitti / "velodyne/000008.bin").string(),
-           (kitti / "image_2/000008.png").string(), (kitti / "calib/000008.txt").string(),
-           "--oracle", (kitti / "label_2/000008.txt").string(), "--out", out.string(),
-           "--max-memory", "50M"});
+  const auto fuse = Cli(
+      {"fuse", (kitti / "velodyne/000008.bin").string(), (kitti / "image_2/000008.png").string(),
+       (kitti / "calib/000008.txt").string(), "--oracle", (kitti / "label_2/000008.txt").string(),
+       "--out", out.string(), "--max-memory", "50M"});
   EXPECT_EQ(fuse.exit_code, 1) << fuse.out;
   EXPECT_NE(fuse.out.find("needs about"), std::string::npos) << fuse.out;
   EXPECT_FALSE(fs::exists(out));

@@ -9,7 +9,8 @@
 // and one solid cube of 8 x 8 x 8 points (0.7 m wide, from z = 0.55 m), both at a 0.1 m pitch
 // offset by 0.05 m so that no point lies on a 0.5 m voxel boundary. Known answers: one cluster
 // of 512 points per tile with the cube's box, 16 ground voxels (25 points each) and 8 cube
-// voxels (4 x 4 x 5 or 4 x 4 x 3 points) per tile at a 0.5 m leaf, and every ground point (and no cube point) within the plane's 0.2 m threshold.
+// voxels (4 x 4 x 5 or 4 x 4 x 3 points) per tile at a 0.5 m leaf, and every ground point (and no
+// cube point) within the plane's 0.2 m threshold.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -70,8 +71,8 @@ void WriteScene(const std::filesystem::path& path, const Grid& grid) {
   std::vector<float> buffer;
   buffer.reserve(1 << 18);
   const auto emit = [&](double x, double y, double z) {
-    buffer.insert(buffer.end(), {static_cast<float>(x), static_cast<float>(y),
-                                 static_cast<float>(z), 0.5F});
+    buffer.insert(buffer.end(),
+                  {static_cast<float>(x), static_cast<float>(y), static_cast<float>(z), 0.5F});
     if (buffer.size() >= (1 << 18)) {
       out.write(reinterpret_cast<const char*>(buffer.data()),
                 static_cast<std::streamsize>(buffer.size() * sizeof(float)));
@@ -111,8 +112,7 @@ std::string CheckBoxes(const std::vector<lidarclust::ClusterInfo>& clusters, con
   const double cube = kPitch * (kCubeSide - 1);
   for (const auto& c : clusters) {
     if (c.num_points != static_cast<std::size_t>(kCubeSide * kCubeSide * kCubeSide)) {
-      return "cluster " + std::to_string(c.id) + " has " + std::to_string(c.num_points) +
-             " points";
+      return "cluster " + std::to_string(c.id) + " has " + std::to_string(c.num_points) + " points";
     }
     const auto tx = static_cast<std::size_t>(std::floor(c.centroid_m.x() / kTile));
     const auto ty = static_cast<std::size_t>(std::floor(c.centroid_m.y() / kTile));
@@ -180,9 +180,9 @@ int main(int argc, char** argv) {
     plane.seed = 7;
     GroundSegmentation ground = GroundFromPlane(FitGroundPlane(cloud, all, plane), all);
     const std::size_t cube_points = n - grid.tiles * kGroundSide * kGroundSide;
-    check(ground.non_ground.size() == cube_points,
-          std::to_string(ground.non_ground.size()) + " non-ground points, expected " +
-              std::to_string(cube_points));
+    check(ground.non_ground.size() == cube_points, std::to_string(ground.non_ground.size()) +
+                                                       " non-ground points, expected " +
+                                                       std::to_string(cube_points));
     ground.ground = Indices();
     ground.ground.shrink_to_fit();
     stage("ground");

@@ -45,8 +45,8 @@ PointCloud Repeated(const Point3f& p, std::size_t n) {
 
 TEST(EdgeInputs, EmptyCloudGivesNoClusterForEveryMethodButKMeans) {
   const PointCloud empty;
-  for (const auto method : {ClusterMethod::kEuclidean, ClusterMethod::kDbscan,
-                            ClusterMethod::kRangeImage}) {
+  for (const auto method :
+       {ClusterMethod::kEuclidean, ClusterMethod::kDbscan, ClusterMethod::kRangeImage}) {
     const PipelineResult r = RunPipeline(empty, Bare(method));
     EXPECT_TRUE(r.labels.empty());
     EXPECT_TRUE(r.clusters.empty());
@@ -134,8 +134,7 @@ PointCloud FarAway() {
   for (const float x0 : {1.0e7F, 1.0e7F + 100.0F}) {
     for (int i = 0; i < 10; ++i) {
       for (int j = 0; j < 10; ++j) {
-        cloud.points.emplace_back(x0 + static_cast<float>(i), 1.0e7F + static_cast<float>(j),
-                                  0.0F);
+        cloud.points.emplace_back(x0 + static_cast<float>(i), 1.0e7F + static_cast<float>(j), 0.0F);
       }
     }
   }

@@ -1,9 +1,9 @@
 #include "lidarclust/eval/batch.hpp"
 
 #include <fmt/core.h>
+#include <signal.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <signal.h>
 #include <tbb/task_arena.h>
 #include <nlohmann/json.hpp>
 
@@ -74,8 +74,9 @@ bool WriterIsAlive(const std::string& pid_text) {
   return ::kill(pid, 0) == 0 || errno == EPERM;
 }
 
-/// Removes temporary files (`<name>.tmp-<pid>`, the pid no longer running) a killed run left for the frames about to be
-/// redone. Frames of other shards are never touched, so shards may share one folder.
+/// Removes temporary files (`<name>.tmp-<pid>`, the pid no longer running) a killed run left for
+/// the frames about to be redone. Frames of other shards are never touched, so shards may share one
+/// folder.
 void RemoveStaleTemporaries(const fs::path& out_dir, const std::vector<const FrameRef*>& todo) {
   std::set<fs::path> prefixes;
   for (const FrameRef* f : todo) prefixes.insert(out_dir / (f->id + "."));
