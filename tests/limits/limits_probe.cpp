@@ -11,18 +11,13 @@
 // of 512 points per tile with the cube's box, 16 ground voxels (25 points each) and 8 cube
 // voxels (4 x 4 x 5 or 4 x 4 x 3 points) per tile at a 0.5 m leaf, and every ground point (and no
 // cube point) within the plane's 0.2 m threshold.
-#include <sys/resource.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <set>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>

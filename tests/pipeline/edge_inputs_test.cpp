@@ -188,14 +188,13 @@ TEST(EdgeInputs, VoxelSizesOfANanometreAndAMillionKilometres) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("leaf_size_m"), std::string::npos) << e.what();
   }
-  // A 1e9 m leaf: one voxel per octant of the sensor frame, each far below the 10 points a
-  // Euclidean cluster needs... as voxels; their labels map back to all points of the voxel.
+  // A 1e9 m leaf: one voxel per occupied octant of the sensor frame (floor(x / leaf) is 0 or
+  // -1). With min_points 1 each voxel is a cluster, and its label goes to all of its points.
   config.voxel.leaf_size_m = 1e9F;
   config.ground = GroundMethod::kNone;
   config.euclidean.min_points = 1;
   const PipelineResult r = RunPipeline(scan, config);
   ASSERT_EQ(r.labels.size(), scan.size());
-  std::set<std::int32_t> ids(r.labels.begin(), r.labels.end());
   // The 8 octant centroids are far more than 0.3 m apart: one cluster per occupied octant.
   std::set<int> octants;
   for (const auto& p : scan.points) {
