@@ -182,12 +182,16 @@ TEST(CliBatch, ManyProcessesAndThreadsOnOneFolderLeaveEveryFileWhole) {
   const fs::path reference = FreshDir("many_reference");
   ASSERT_EQ(Batch(reference, {"--threads", "1"}), 0);
   const fs::path out = FreshDir("many");
-  // Four shards and two whole runs over the same frames at once, each with two threads.
+  // Four shards and four whole runs over the same frames at once, each with two threads,
+  // started at staggered moments so that some start while others are writing (a starting run
+  // must not take a running one's temporary files for a killed run's leftovers).
   std::vector<pid_t> children;
-  for (const char* shard : {"0/4", "1/4", "2/4", "3/4", "0/1", "0/1"}) {
+  int k = 0;
+  for (const char* shard : {"0/1", "0/4", "1/4", "0/1", "2/4", "3/4", "0/1", "0/1"}) {
     pid_t child = 0;
     (void)Batch(out, {"--shard", shard, "--threads", "2"}, &child);
     children.push_back(child);
+    std::this_thread::sleep_for(std::chrono::milliseconds(40 + 30 * (k++ % 3)));
   }
   for (const pid_t child : children) {
     int status = 0;
