@@ -33,7 +33,7 @@ TEST(FusionDeterminism, EveryMethodIdenticalForOneTwoAndEightThreadsAndAcrossRun
       DetectionsFromKittiLabels(io::ReadKittiLabels(dir / "label_2" / "000008.txt"));
   const eval::LoadedFrame frame = eval::LoadFrame(
       eval::SelectFrames(eval::DiscoverDataset(dir), eval::ParseFrameSelection("8")).front());
-  const ImageProjection projection = KittiImage2Projection(calib, frame.boxes->image_size);
+  const CameraModel camera = CameraFromKittiObject(calib, frame.boxes->image_size);
   for (const FusionMethod method : AllFusionMethods()) {
     SCOPED_TRACE(std::string(FusionMethodName(method)));
     FusionParams params;
@@ -45,7 +45,7 @@ TEST(FusionDeterminism, EveryMethodIdenticalForOneTwoAndEightThreadsAndAcrossRun
       tbb::task_arena arena(threads);
       return arena.execute([&] {
         EXPECT_EQ(tbb::this_task_arena::max_concurrency(), threads);
-        const FusionResult r = RunFusion(frame.scan.cloud, detections, projection, params);
+        const FusionResult r = RunFusion(frame.scan.cloud, detections, camera, params);
         nlohmann::ordered_json json = ObjectsJson("000008", r);
         json.erase("stages_ms");
         return Outputs{r.labels, json.dump(1), KittiLabelText(r.objects, calib.T_cam_velo())};
