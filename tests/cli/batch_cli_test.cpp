@@ -154,14 +154,18 @@ TEST(CliBatch, KilledAtRandomMomentsAgainAndAgainItResumesToTheSameFiles) {
 
   // Seeded kill delays between 0 and the length of an uninterrupted run: some kills land
   // during the start-up, some mid-frame, some between two frames' files.
+  // Each delay is drawn up to the time the frames still missing took in that run, so that
+  // a machine slower or faster than usual still gets kills mid-run.
   std::mt19937 random(20261215);
-  std::uniform_int_distribution<long> delay_ms(0, std::max<long>(1, full_ms));
+  std::uniform_real_distribution<double> share(0.0, 1.0);
   const fs::path out = FreshDir("random_kill");
   int killed_mid_run = 0;
   for (int round = 0; round < 8 && DoneMarkers(out) < 6; ++round) {
+    const double missing = static_cast<double>(6 - DoneMarkers(out)) / 6.0;
+    const auto delay_ms = static_cast<long>(share(random) * missing * static_cast<double>(full_ms));
     pid_t child = 0;
     (void)Batch(out, {"--threads", round % 2 == 0 ? "2" : "1"}, &child);
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(random)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     kill(child, SIGKILL);
     const bool killed = WaitKilled(child);
     const std::size_t done = DoneMarkers(out);

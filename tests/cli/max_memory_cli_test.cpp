@@ -2,6 +2,7 @@
 // refused before it is loaded (one line, non-zero exit, no output), one below it runs, and the
 // estimate is an upper bound of the peak memory the run really had.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -24,7 +25,8 @@ fs::path SampleScan() { return testing::SampleDir() / "kitti/velodyne/000008.bin
 class MaxMemory : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / "lidarclust_max_memory";
+    // One folder per process: ctest runs the tests of this fixture in parallel.
+    dir_ = fs::temp_directory_path() / ("lidarclust_max_memory_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "scans");
     big_ = dir_ / "scans" / "000001.bin";
