@@ -13,6 +13,7 @@ packages=(
   libyaml-cpp-dev libopencv-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format clang-tidy
+  clang libclang-rt-14-dev  # libFuzzer + ASan/UBSan runtimes: scripts/fuzz.sh (fuzz/)
   python3 python3-numpy python3-sklearn
   chromium  # headless browser test of the HTML viewer (tests/viz/browser_viewer_test.cpp)
 )

@@ -135,7 +135,12 @@ std::vector<Detection> ReadKittiLabelDetections(const std::filesystem::path& pat
 }
 
 std::vector<Detection> ReadDetectionsJson(const std::filesystem::path& path) {
-  const nlohmann::json j = nlohmann::json::parse(io::ReadWholeFile(path), nullptr, false);
+  return ParseDetectionsJson(io::ReadWholeFile(path), path);
+}
+
+std::vector<Detection> ParseDetectionsJson(std::string_view text,
+                                           const std::filesystem::path& path) {
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded()) Fail(path, "not valid JSON");
   const nlohmann::json* list = &j;
   if (j.is_object()) {
@@ -178,7 +183,12 @@ std::vector<Detection> ReadDetectionsJson(const std::filesystem::path& path) {
 }
 
 std::vector<Detection> ReadDetectionsCsv(const std::filesystem::path& path) {
-  std::istringstream in(io::ReadWholeFile(path));
+  return ParseDetectionsCsv(io::ReadWholeFile(path), path);
+}
+
+std::vector<Detection> ParseDetectionsCsv(std::string_view text,
+                                          const std::filesystem::path& path) {
+  std::istringstream in{std::string(text)};
   std::string line;
   std::map<std::string, std::size_t> column;
   std::size_t fields = 0;

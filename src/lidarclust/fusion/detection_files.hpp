@@ -53,6 +53,13 @@ namespace lidarclust::fusion {
 /// column, a wrong field count, a non-number, or a box with right < left or bottom < top.
 [[nodiscard]] std::vector<Detection> ReadDetectionsCsv(const std::filesystem::path& path);
 
+/// ReadDetectionsJson and ReadDetectionsCsv on text already in memory; `path` only names the
+/// file in error messages.
+[[nodiscard]] std::vector<Detection> ParseDetectionsJson(std::string_view text,
+                                                         const std::filesystem::path& path);
+[[nodiscard]] std::vector<Detection> ParseDetectionsCsv(std::string_view text,
+                                                        const std::filesystem::path& path);
+
 /// Reads `.json` or `.csv` by extension (case-insensitive); label_2 `.txt` files go through
 /// ReadKittiLabelDetections. Throws std::runtime_error naming the path for any other extension.
 [[nodiscard]] std::vector<Detection> ReadDetectionsFile(const std::filesystem::path& path);

@@ -117,10 +117,14 @@ std::string Rows(const M& m) {
 }  // namespace
 
 CameraYaml ReadCameraYaml(const std::filesystem::path& path) {
+  return ParseCameraYaml(ReadWholeFile(path), path);
+}
+
+CameraYaml ParseCameraYaml(std::string_view text, const std::filesystem::path& path) {
   const Reader reader(path);
   YAML::Node root;
   try {
-    root = YAML::Load(ReadWholeFile(path));
+    root = YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(
         fmt::format("{}:{}: not valid YAML: {}", path.string(), e.mark.line + 1, e.msg));

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include <Eigen/Core>
 
@@ -42,6 +43,8 @@ struct CameraYaml {
 /// (>= 0). Any other key, a wrong shape, a non-finite number or a YAML
 /// syntax error throws std::runtime_error("<path>:<line>: ...").
 [[nodiscard]] CameraYaml ReadCameraYaml(const std::filesystem::path& path);
+/// ReadCameraYaml on text already in memory; `path` only names the file in error messages.
+[[nodiscard]] CameraYaml ParseCameraYaml(std::string_view text, const std::filesystem::path& path);
 
 /// The YAML text of a camera file (numbers in shortest round-trip form: reading it back gives
 /// the same doubles).

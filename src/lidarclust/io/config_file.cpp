@@ -56,7 +56,10 @@ nlohmann::json YamlToJson(const YAML::Node& node) {
 }  // namespace
 
 nlohmann::json ReadConfigFile(const std::filesystem::path& path) {
-  const std::string text = ReadWholeFile(path);
+  return ParseConfigFile(ReadWholeFile(path), path);
+}
+
+nlohmann::json ParseConfigFile(std::string_view text, const std::filesystem::path& path) {
   const auto ext = path.extension().string();
   nlohmann::json j;
   if (ext == ".json") {
@@ -67,7 +70,7 @@ nlohmann::json ReadConfigFile(const std::filesystem::path& path) {
     }
   } else {
     try {
-      j = YamlToJson(YAML::Load(text));
+      j = YamlToJson(YAML::Load(std::string(text)));
     } catch (const YAML::Exception& e) {
       throw std::runtime_error(path.string() + ":" + std::to_string(e.mark.line + 1) +
                                ": not valid YAML: " + e.msg);

@@ -2,6 +2,7 @@
 /// Config files: YAML or JSON, read into a JSON object (the form the pipeline's settings take).
 
 #include <filesystem>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -11,5 +12,9 @@ namespace lidarclust::io {
 /// booleans or null where they read as such, strings otherwise. Throws std::runtime_error naming
 /// the file (and the line, where the parser gives one) when it is not valid or not a mapping.
 [[nodiscard]] nlohmann::json ReadConfigFile(const std::filesystem::path& path);
+/// ReadConfigFile on text already in memory; `path` names the file in errors and its
+/// extension picks the format (.json, else YAML).
+[[nodiscard]] nlohmann::json ParseConfigFile(std::string_view text,
+                                             const std::filesystem::path& path);
 
 }  // namespace lidarclust::io

@@ -10,7 +10,10 @@
 namespace lidarclust::io {
 
 LoadedCloud ReadKittiBin(const std::filesystem::path& path) {
-  const std::string bytes = ReadWholeFile(path);
+  return ParseKittiBin(ReadWholeFile(path), path);
+}
+
+LoadedCloud ParseKittiBin(std::string_view bytes, const std::filesystem::path& path) {
   if (bytes.size() % 16 != 0) {
     throw std::runtime_error(path.string() + ": KITTI .bin size " + std::to_string(bytes.size()) +
                              " bytes is not a multiple of 16 (x, y, z, reflectance float32)");

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <string_view>
 
 #include "lidarclust/core/point_cloud.hpp"
 #include "lidarclust/io/loaded_cloud.hpp"
@@ -13,6 +14,8 @@ namespace lidarclust::io {
 /// its size is not a multiple of 16 bytes. Non-finite points are dropped and counted;
 /// width is the file's point count, height 1.
 [[nodiscard]] LoadedCloud ReadKittiBin(const std::filesystem::path& path);
+/// ReadKittiBin on bytes already in memory; `path` only names the file in error messages.
+[[nodiscard]] LoadedCloud ParseKittiBin(std::string_view bytes, const std::filesystem::path& path);
 
 /// Writes a cloud as a KITTI `.bin` (reflectance 0 when the cloud has none), atomically.
 void WriteKittiBin(const std::filesystem::path& path, const PointCloud& cloud);

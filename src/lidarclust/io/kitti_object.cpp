@@ -2,12 +2,15 @@
 
 #include <fmt/core.h>
 
+#include "lidarclust/io/atomic_file.hpp"
+
 #include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 #include <string_view>
 
@@ -51,11 +54,6 @@ T ParseNumber(std::string_view token, const std::filesystem::path& path, int lin
   return value;
 }
 
-std::ifstream OpenText(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
-  return in;
-}
 
 }  // namespace
 
@@ -68,7 +66,11 @@ Eigen::Matrix4d KittiObjectCalib::T_cam_velo() const {
 }
 
 KittiObjectCalib ReadKittiObjectCalib(const std::filesystem::path& path) {
-  std::ifstream in = OpenText(path);
+  return ParseKittiObjectCalib(ReadWholeFile(path), path);
+}
+
+KittiObjectCalib ParseKittiObjectCalib(std::string_view text, const std::filesystem::path& path) {
+  std::istringstream in{std::string(text)};
   KittiObjectCalib calib;
   // The keys of the devkit's object calibration files; values are row-major.
   constexpr std::array<std::string_view, 7> kKeys{
@@ -126,7 +128,12 @@ KittiObjectCalib ReadKittiObjectCalib(const std::filesystem::path& path) {
 }
 
 std::vector<KittiObject> ReadKittiLabels(const std::filesystem::path& path) {
-  std::ifstream in = OpenText(path);
+  return ParseKittiLabels(ReadWholeFile(path), path);
+}
+
+std::vector<KittiObject> ParseKittiLabels(std::string_view text,
+                                          const std::filesystem::path& path) {
+  std::istringstream in{std::string(text)};
   std::vector<KittiObject> objects;
   std::string line;
   int line_no = 0;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -34,6 +35,9 @@ struct KittiObjectCalib {
 /// any order. Blank lines are allowed; any other line (unknown or repeated key, wrong count,
 /// non-finite or non-numeric value, missing key) throws std::runtime_error("<path>:<line>: ...").
 [[nodiscard]] KittiObjectCalib ReadKittiObjectCalib(const std::filesystem::path& path);
+/// ReadKittiObjectCalib on text already in memory; `path` only names the file in errors.
+[[nodiscard]] KittiObjectCalib ParseKittiObjectCalib(std::string_view text,
+                                                     const std::filesystem::path& path);
 
 /// One object of a KITTI `label_2` file (devkit readme.txt, "Data Format Description").
 struct KittiObject {
@@ -61,6 +65,9 @@ struct KittiObject {
 /// score). Blank lines are skipped; an empty file has no objects. A wrong field count, a
 /// non-number or an occlusion outside -1..3 throws std::runtime_error("<path>:<line>: ...").
 [[nodiscard]] std::vector<KittiObject> ReadKittiLabels(const std::filesystem::path& path);
+/// ReadKittiLabels on text already in memory; `path` only names the file in errors.
+[[nodiscard]] std::vector<KittiObject> ParseKittiLabels(std::string_view text,
+                                                        const std::filesystem::path& path);
 
 /// Width and height of an image, pixels.
 struct ImageSize {

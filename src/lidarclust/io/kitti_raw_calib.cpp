@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "lidarclust/io/atomic_file.hpp"
 #include "lidarclust/io/kitti_raw_calib_text.hpp"
 
 namespace lidarclust::io {
@@ -59,7 +60,11 @@ const KittiRawCamera& KittiRawCamToCam::Camera(int index) const {
 }
 
 KittiRawCamToCam ReadKittiRawCamToCam(const std::filesystem::path& path) {
-  const std::vector<CalibLine> lines = detail::ReadCalibLines(path);
+  return ParseKittiRawCamToCam(ReadWholeFile(path), path);
+}
+
+KittiRawCamToCam ParseKittiRawCamToCam(std::string_view text, const std::filesystem::path& path) {
+  const std::vector<CalibLine> lines = detail::ParseCalibLines(text, path);
   KittiRawCamToCam calib;
   std::array<int, 4> keys_seen{};  // per camera, a bit per key of kCameraKeys
   std::array<int, 4> first_line{};
@@ -119,7 +124,12 @@ Eigen::Matrix4d KittiRawVeloToCam::T_cam0_velo() const {
 }
 
 KittiRawVeloToCam ReadKittiRawVeloToCam(const std::filesystem::path& path) {
-  const std::vector<CalibLine> lines = detail::ReadCalibLines(path);
+  return ParseKittiRawVeloToCam(ReadWholeFile(path), path);
+}
+
+KittiRawVeloToCam ParseKittiRawVeloToCam(std::string_view text,
+                                         const std::filesystem::path& path) {
+  const std::vector<CalibLine> lines = detail::ParseCalibLines(text, path);
   KittiRawVeloToCam calib;
   bool has_r = false;
   bool has_t = false;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include <Eigen/Core>
 
@@ -56,6 +57,9 @@ struct KittiRawCamToCam {
 /// an unknown or repeated key, a wrong value count, a non-finite or non-integer size, or a
 /// missing key throws std::runtime_error("<path>:<line>: ...").
 [[nodiscard]] KittiRawCamToCam ReadKittiRawCamToCam(const std::filesystem::path& path);
+/// ReadKittiRawCamToCam on text already in memory; `path` only names the file in errors.
+[[nodiscard]] KittiRawCamToCam ParseKittiRawCamToCam(std::string_view text,
+                                                     const std::filesystem::path& path);
 
 /// `calib_velo_to_cam.txt`: velodyne -> unrectified camera 00.
 struct KittiRawVeloToCam {
@@ -74,5 +78,8 @@ struct KittiRawVeloToCam {
 /// delta_c (2 numbers each, unused by the devkit) allowed. Other keys, repeats, wrong counts
 /// or non-finite values throw std::runtime_error("<path>:<line>: ...").
 [[nodiscard]] KittiRawVeloToCam ReadKittiRawVeloToCam(const std::filesystem::path& path);
+/// ReadKittiRawVeloToCam on text already in memory; `path` only names the file in errors.
+[[nodiscard]] KittiRawVeloToCam ParseKittiRawVeloToCam(std::string_view text,
+                                                       const std::filesystem::path& path);
 
 }  // namespace lidarclust::io

@@ -2,11 +2,13 @@
 
 #include <fmt/core.h>
 
+#include "lidarclust/io/atomic_file.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 
 namespace lidarclust::io::detail {
@@ -33,8 +35,12 @@ void FailAtLine(const std::filesystem::path& path, int line, std::string_view wh
 }
 
 std::vector<CalibLine> ReadCalibLines(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
+  return ParseCalibLines(ReadWholeFile(path), path);
+}
+
+std::vector<CalibLine> ParseCalibLines(std::string_view file_text,
+                                       const std::filesystem::path& path) {
+  std::istringstream in{std::string(file_text)};
   std::vector<CalibLine> lines;
   std::map<std::string, int, std::less<>> first_line_of_key;
   std::string text;

@@ -26,6 +26,9 @@ struct CalibLine {
 /// Reads every non-blank line as `KEY: tokens` (CRLF and tabs allowed). Throws
 /// std::runtime_error("<path>:<line>: ...") for a line without `KEY:` or a key given twice.
 [[nodiscard]] std::vector<CalibLine> ReadCalibLines(const std::filesystem::path& path);
+/// ReadCalibLines on text already in memory; `path` only names the file in errors.
+[[nodiscard]] std::vector<CalibLine> ParseCalibLines(std::string_view file_text,
+                                                     const std::filesystem::path& path);
 
 /// The tokens of a line as exactly `count` finite numbers; throws std::runtime_error naming the
 /// path, line and key when the count differs or a token is not a finite number.

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "lidarclust/io/atomic_file.hpp"
 #include "lidarclust/io/kitti_raw_calib_text.hpp"
 
 namespace lidarclust::io {
@@ -17,7 +18,11 @@ Eigen::Matrix4d OdometryCalib::T_cam_velo() const {
 }
 
 OdometryCalib ReadOdometryCalib(const std::filesystem::path& path) {
-  const std::vector<detail::CalibLine> lines = detail::ReadCalibLines(path);
+  return ParseOdometryCalib(ReadWholeFile(path), path);
+}
+
+OdometryCalib ParseOdometryCalib(std::string_view text, const std::filesystem::path& path) {
+  const std::vector<detail::CalibLine> lines = detail::ParseCalibLines(text, path);
   OdometryCalib calib;
   const std::array<std::pair<std::string_view, Eigen::Matrix<double, 3, 4>*>, 5> targets{{
       {"P0", &calib.P0},

@@ -4,6 +4,7 @@
 /// same file.
 
 #include <filesystem>
+#include <string_view>
 
 #include <Eigen/Core>
 
@@ -25,5 +26,8 @@ struct OdometryCalib {
 /// and Tr, each once, in any order; blank lines and CRLF allowed. Unknown, repeated or missing
 /// keys, wrong counts and non-finite values throw std::runtime_error("<path>:<line>: ...").
 [[nodiscard]] OdometryCalib ReadOdometryCalib(const std::filesystem::path& path);
+/// ReadOdometryCalib on text already in memory; `path` only names the file in errors.
+[[nodiscard]] OdometryCalib ParseOdometryCalib(std::string_view text,
+                                               const std::filesystem::path& path);
 
 }  // namespace lidarclust::io

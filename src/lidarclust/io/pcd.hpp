@@ -2,6 +2,7 @@
 /// PCD v0.7 files (the Point Cloud Library's format): DATA ascii, binary and binary_compressed.
 
 #include <filesystem>
+#include <string_view>
 
 #include "lidarclust/core/point_cloud.hpp"
 #include "lidarclust/io/cloud_write_options.hpp"
@@ -17,6 +18,8 @@ namespace lidarclust::io {
 /// ParsePcdHeader), data shorter or longer than POINTS says, a bad ascii value, or a corrupt
 /// LZF stream. Sizes are checked against the file length before anything is allocated.
 [[nodiscard]] LoadedCloud ReadPcd(const std::filesystem::path& path);
+/// ReadPcd on bytes already in memory; `path` only names the file in error messages.
+[[nodiscard]] LoadedCloud ParsePcd(std::string_view bytes, const std::filesystem::path& path);
 
 /// Writes a cloud as PCD v0.7 (fields x y z [intensity] [label] [rgb], WIDTH = points,
 /// HEIGHT 1), atomically. Floats in ascii are printed so that they read back bit for bit.

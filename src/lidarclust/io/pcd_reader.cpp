@@ -223,16 +223,19 @@ LoadedCloud ReadAscii(std::string_view data, const PcdHeader& h, const Selected&
 }  // namespace
 
 LoadedCloud ReadPcd(const std::filesystem::path& path) {
-  const std::string bytes = ReadWholeFile(path);
+  return ParsePcd(ReadWholeFile(path), path);
+}
+
+LoadedCloud ParsePcd(std::string_view bytes, const std::filesystem::path& path) {
   constexpr std::size_t kSniffBytes = 4096;
-  if (!detail::LooksLikePcd(std::string_view(bytes).substr(0, kSniffBytes))) {
+  if (!detail::LooksLikePcd(bytes.substr(0, kSniffBytes))) {
     Fail(path,
          "not a PCD file: no PCD header (expected '# .PCD' or a VERSION or FIELDS line "
          "after the comments)");
   }
   const PcdHeader header = detail::ParsePcdHeader(bytes, path);
   const Selected selected = SelectFields(header, path);
-  const std::string_view data = std::string_view(bytes).substr(header.data_offset);
+  const std::string_view data = bytes.substr(header.data_offset);
   switch (header.data) {
     case detail::PcdData::kAscii:
       return ReadAscii(data, header, selected, path);

@@ -3,6 +3,7 @@
 /// `format binary_little_endian 1.0`.
 
 #include <filesystem>
+#include <string_view>
 
 #include "lidarclust/core/point_cloud.hpp"
 #include "lidarclust/io/cloud_write_options.hpp"
@@ -20,6 +21,8 @@ namespace lidarclust::io {
 /// shorter or longer than the element counts say, or a bad ascii value. Sizes are checked
 /// against the file length before anything is allocated.
 [[nodiscard]] LoadedCloud ReadPly(const std::filesystem::path& path);
+/// ReadPly on bytes already in memory; `path` only names the file in error messages.
+[[nodiscard]] LoadedCloud ParsePly(std::string_view bytes, const std::filesystem::path& path);
 
 /// Writes a cloud as PLY (element vertex with float x y z [intensity], [uchar red green blue],
 /// [int label]), ascii or binary little-endian per options.ply_encoding, atomically. Floats in

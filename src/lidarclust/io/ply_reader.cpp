@@ -244,7 +244,10 @@ LoadedCloud ReadAscii(std::string_view data, const PlyHeader& h, const Vertex& v
 }  // namespace
 
 LoadedCloud ReadPly(const std::filesystem::path& path) {
-  const std::string bytes = ReadWholeFile(path);
+  return ParsePly(ReadWholeFile(path), path);
+}
+
+LoadedCloud ParsePly(std::string_view bytes, const std::filesystem::path& path) {
   if (!detail::LooksLikePly(bytes)) Fail(path, 1, "not a PLY file: the first line is not 'ply'");
   const PlyHeader header = detail::ParsePlyHeader(bytes, path);
   const Vertex vertex = detail::SelectPlyVertex(header, path);

@@ -10,7 +10,12 @@ namespace lidarclust::io {
 
 std::vector<std::uint32_t> ReadSemanticKittiLabels(const std::filesystem::path& path,
                                                    std::size_t expected_points) {
-  const std::string bytes = ReadWholeFile(path);
+  return ParseSemanticKittiLabels(ReadWholeFile(path), path, expected_points);
+}
+
+std::vector<std::uint32_t> ParseSemanticKittiLabels(std::string_view bytes,
+                                                    const std::filesystem::path& path,
+                                                    std::size_t expected_points) {
   if (bytes.size() % 4 != 0) {
     throw std::runtime_error(path.string() + ": SemanticKITTI .label size " +
                              std::to_string(bytes.size()) + " bytes is not a multiple of 4");

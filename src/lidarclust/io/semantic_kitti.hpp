@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace lidarclust::io {
@@ -29,6 +30,9 @@ namespace lidarclust::io {
 /// multiple of 4, or it holds a different number of labels (the message gives both counts).
 [[nodiscard]] std::vector<std::uint32_t> ReadSemanticKittiLabels(const std::filesystem::path& path,
                                                                  std::size_t expected_points);
+/// ReadSemanticKittiLabels on bytes already in memory; `path` only names the file in errors.
+[[nodiscard]] std::vector<std::uint32_t> ParseSemanticKittiLabels(
+    std::string_view bytes, const std::filesystem::path& path, std::size_t expected_points);
 
 /// Writes labels as a `.label` file, atomically.
 void WriteSemanticKittiLabels(const std::filesystem::path& path,

@@ -2,11 +2,13 @@
 
 #include <fmt/core.h>
 
+#include "lidarclust/io/atomic_file.hpp"
+
 #include <charconv>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <functional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -48,11 +50,10 @@ bool ParseSecondsNs(std::string_view text, std::int64_t& ns) {
 }
 
 /// Reads non-blank lines through `parse`, checking strict increase.
-std::vector<std::int64_t> ReadLines(
-    const std::filesystem::path& path,
+std::vector<std::int64_t> ParseLines(
+    std::string_view file_text, const std::filesystem::path& path,
     const std::function<bool(std::string_view, std::int64_t&)>& parse, std::string_view expected) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
+  std::istringstream in{std::string(file_text)};
   std::vector<std::int64_t> times;
   std::string line;
   int line_no = 0;
@@ -109,23 +110,39 @@ bool ParseDateTimeNs(std::string_view text, std::int64_t& ns) {
 }
 
 std::vector<std::int64_t> ReadKittiTimestamps(const std::filesystem::path& path) {
-  return ReadLines(path, ParseDateTimeNs, "a date-time 'YYYY-MM-DD HH:MM:SS.fffffffff'");
+  return ParseKittiTimestamps(ReadWholeFile(path), path);
 }
 
 std::vector<std::int64_t> ReadSecondsTimestamps(const std::filesystem::path& path) {
-  return ReadLines(path, ParseSecondsNs, "a time in seconds");
+  return ParseSecondsTimestamps(ReadWholeFile(path), path);
 }
 
 std::vector<std::int64_t> ReadTimestamps(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
+  return ParseTimestamps(ReadWholeFile(path), path);
+}
+
+std::vector<std::int64_t> ParseKittiTimestamps(std::string_view text,
+                                               const std::filesystem::path& path) {
+  return ParseLines(text, path, ParseDateTimeNs, "a date-time 'YYYY-MM-DD HH:MM:SS.fffffffff'");
+}
+
+std::vector<std::int64_t> ParseSecondsTimestamps(std::string_view text,
+                                                 const std::filesystem::path& path) {
+  return ParseLines(text, path, ParseSecondsNs, "a time in seconds");
+}
+
+std::vector<std::int64_t> ParseTimestamps(std::string_view file_text,
+                                          const std::filesystem::path& path) {
+  std::istringstream in{std::string(file_text)};
   std::string line;
   while (std::getline(in, line)) {
     const std::string_view text = Trim(line);
     if (text.empty()) continue;
     // A date-time starts "YYYY-" where a number of seconds never has a '-' at index 4.
-    if (text.size() >= 19 && text[4] == '-' && text[10] == ' ') return ReadKittiTimestamps(path);
-    return ReadSecondsTimestamps(path);
+    if (text.size() >= 19 && text[4] == '-' && text[10] == ' ') {
+      return ParseKittiTimestamps(file_text, path);
+    }
+    return ParseSecondsTimestamps(file_text, path);
   }
   return {};
 }

@@ -29,4 +29,13 @@ namespace lidarclust::io {
 /// Reads either format, chosen by the first non-blank line (a date-time or a number).
 [[nodiscard]] std::vector<std::int64_t> ReadTimestamps(const std::filesystem::path& path);
 
+/// ReadKittiTimestamps, ReadSecondsTimestamps and ReadTimestamps on text already in memory;
+/// `path` only names the file in error messages.
+[[nodiscard]] std::vector<std::int64_t> ParseKittiTimestamps(std::string_view text,
+                                                             const std::filesystem::path& path);
+[[nodiscard]] std::vector<std::int64_t> ParseSecondsTimestamps(std::string_view text,
+                                                               const std::filesystem::path& path);
+[[nodiscard]] std::vector<std::int64_t> ParseTimestamps(std::string_view text,
+                                                        const std::filesystem::path& path);
+
 }  // namespace lidarclust::io

@@ -1,0 +1,16 @@
+// libFuzzer target: a PLY file, ascii or binary (io::ParsePly).
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "lidarclust/io/ply.hpp"
+
+#include "fuzz_check.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace lidarclust;
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  fuzz::ParsesOrFailsClearly(
+      fuzz::kPath, [&] { fuzz::CheckLoadedCloud(io::ParsePly(bytes, std::string(fuzz::kPath))); });
+  return 0;
+}
