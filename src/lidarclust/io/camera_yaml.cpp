@@ -138,6 +138,10 @@ CameraYaml ParseCameraYaml(std::string_view text, const std::filesystem::path& p
   YAML::Node projection_node;
   std::set<std::string> seen;
   for (const auto& entry : root) {
+    // A list or mapping as a key ("[1, 2]: 3") has no name (as<std::string> would throw a
+    // yaml-cpp error that names neither the file nor the problem).
+    if (!entry.first.IsScalar())
+      reader.Fail(entry.first, "a key must be a name, not a list or map");
     const std::string key = entry.first.as<std::string>();
     if (!seen.insert(key).second) reader.Fail(entry.first, fmt::format("{} given twice", key));
     const YAML::Node& value = entry.second;

@@ -70,6 +70,8 @@ LoadedCloud DecodeBinaryPoints(std::string_view data, std::size_t n, const Binar
   LoadedCloud out;
   out.width = width;
   out.height = height;
+  // No records: nothing to gather (and no pointer to offset: an empty cloud's data() is null).
+  if (n == 0) return out;
   const char* base = data.data();
   out.cloud.points.resize(n);
   float* xyz = out.cloud.points.empty() ? nullptr : out.cloud.points.front().data();

@@ -33,17 +33,25 @@ nlohmann::json ScalarToJson(const YAML::Node& node) {
   return text;
 }
 
-nlohmann::json YamlToJson(const YAML::Node& node) {
+/// Values a YAML config may expand to. A config has about a hundred; aliases of aliases ("billion
+/// laughs": 8 lines of `&b [*a, *a, ...]`) would otherwise expand to 10^8 and more.
+constexpr std::size_t kMaxYamlValues = 10'000;
+
+/// Thrown by YamlToJson past kMaxYamlValues (ReadConfigFile names the file).
+struct TooManyValues {};
+
+nlohmann::json YamlToJson(const YAML::Node& node, std::size_t& values) {
+  if (++values > kMaxYamlValues) throw TooManyValues{};
   switch (node.Type()) {
     case YAML::NodeType::Map: {
       nlohmann::json object = nlohmann::json::object();
       for (const auto& entry : node)
-        object[entry.first.as<std::string>()] = YamlToJson(entry.second);
+        object[entry.first.as<std::string>()] = YamlToJson(entry.second, values);
       return object;
     }
     case YAML::NodeType::Sequence: {
       nlohmann::json array = nlohmann::json::array();
-      for (const auto& item : node) array.push_back(YamlToJson(item));
+      for (const auto& item : node) array.push_back(YamlToJson(item, values));
       return array;
     }
     case YAML::NodeType::Scalar:
@@ -70,7 +78,11 @@ nlohmann::json ParseConfigFile(std::string_view text, const std::filesystem::pat
     }
   } else {
     try {
-      j = YamlToJson(YAML::Load(std::string(text)));
+      std::size_t values = 0;
+      j = YamlToJson(YAML::Load(std::string(text)), values);
+    } catch (const TooManyValues&) {
+      throw std::runtime_error(path.string() + ": more than " + std::to_string(kMaxYamlValues) +
+                               " values once its aliases are expanded (not a config)");
     } catch (const YAML::Exception& e) {
       throw std::runtime_error(path.string() + ":" + std::to_string(e.mark.line + 1) +
                                ": not valid YAML: " + e.msg);

@@ -54,7 +54,6 @@ T ParseNumber(std::string_view token, const std::filesystem::path& path, int lin
   return value;
 }
 
-
 }  // namespace
 
 Eigen::Matrix4d KittiObjectCalib::T_cam_velo() const {

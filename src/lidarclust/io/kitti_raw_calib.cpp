@@ -127,8 +127,7 @@ KittiRawVeloToCam ReadKittiRawVeloToCam(const std::filesystem::path& path) {
   return ParseKittiRawVeloToCam(ReadWholeFile(path), path);
 }
 
-KittiRawVeloToCam ParseKittiRawVeloToCam(std::string_view text,
-                                         const std::filesystem::path& path) {
+KittiRawVeloToCam ParseKittiRawVeloToCam(std::string_view text, const std::filesystem::path& path) {
   const std::vector<CalibLine> lines = detail::ParseCalibLines(text, path);
   KittiRawVeloToCam calib;
   bool has_r = false;

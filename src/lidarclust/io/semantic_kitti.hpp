@@ -31,8 +31,9 @@ namespace lidarclust::io {
 [[nodiscard]] std::vector<std::uint32_t> ReadSemanticKittiLabels(const std::filesystem::path& path,
                                                                  std::size_t expected_points);
 /// ReadSemanticKittiLabels on bytes already in memory; `path` only names the file in errors.
-[[nodiscard]] std::vector<std::uint32_t> ParseSemanticKittiLabels(
-    std::string_view bytes, const std::filesystem::path& path, std::size_t expected_points);
+[[nodiscard]] std::vector<std::uint32_t> ParseSemanticKittiLabels(std::string_view bytes,
+                                                                  const std::filesystem::path& path,
+                                                                  std::size_t expected_points);
 
 /// Writes labels as a `.label` file, atomically.
 void WriteSemanticKittiLabels(const std::filesystem::path& path,

@@ -104,9 +104,11 @@ bool ParseDateTimeNs(std::string_view text, std::int64_t& ns) {
                                          std::chrono::day{static_cast<unsigned>(day)}};
   if (!date.ok() || hour > 23 || minute > 59 || second > 59) return false;
   const std::int64_t days = std::chrono::sys_days{date}.time_since_epoch().count();
-  ns = ((days * 24 + hour) * 60 + minute) * 60 + second;
-  ns = ns * kNsPerSecond + fraction_ns;
-  return true;
+  const std::int64_t seconds = ((days * 24 + hour) * 60 + minute) * 60 + second;
+  // int64 nanoseconds span 1677-09-21 .. 2262-04-11: refuse what would overflow.
+  std::int64_t whole_ns = 0;
+  return !__builtin_mul_overflow(seconds, kNsPerSecond, &whole_ns) &&
+         !__builtin_add_overflow(whole_ns, fraction_ns, &ns);
 }
 
 std::vector<std::int64_t> ReadKittiTimestamps(const std::filesystem::path& path) {

@@ -13,7 +13,8 @@ namespace lidarclust::io {
 
 /// Nanoseconds since 1970-01-01 00:00:00 of a `YYYY-MM-DD HH:MM:SS[.f...]` date-time (1 to 9
 /// fraction digits, taken as written: no time zone is applied, so only differences are
-/// meaningful for KITTI's local times). Returns false for any other text or an invalid date.
+/// meaningful for KITTI's local times). Returns false for any other text, an invalid date, or a
+/// date outside what int64 nanoseconds hold (about 1677-09-22 .. 2262-04-11).
 [[nodiscard]] bool ParseDateTimeNs(std::string_view text, std::int64_t& ns);
 
 /// Reads a KITTI `timestamps.txt`: one date-time per non-blank line (see ParseDateTimeNs),

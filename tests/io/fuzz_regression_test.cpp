@@ -1,0 +1,84 @@
+// Regression tests for the findings of the fuzz campaign (FUZZING.md): each loads the input the
+// fuzzer found, committed under tests/fixtures/fuzz/, and expects the correct result or a clear
+// error naming the file.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "io_test_util.hpp"
+#include "lidarclust/io/camera_yaml.hpp"
+#include "lidarclust/io/config_file.hpp"
+#include "lidarclust/io/kitti_bin.hpp"
+#include "lidarclust/io/ply.hpp"
+#include "lidarclust/io/timestamps.hpp"
+#include "test_paths.hpp"
+
+namespace lidarclust::io {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+using testing_util::RuntimeErrorOf;
+
+std::filesystem::path Finding(const std::string& name) {
+  return lidarclust::testing::FixturesDir() / "fuzz" / name;
+}
+
+// UBSan: an empty .bin made the decoder offset the null data pointer of the empty point array.
+TEST(FuzzRegression, EmptyKittiBinIsAnEmptyCloud) {
+  const LoadedCloud c = ReadKittiBin(Finding("kitti_bin_empty.bin"));
+  EXPECT_EQ(c.cloud.size(), 0U);
+  EXPECT_TRUE(c.file_index.empty());
+  EXPECT_EQ(c.dropped_non_finite, 0U);
+  EXPECT_EQ(c.width, 0U);
+  EXPECT_EQ(c.height, 1U);
+}
+
+// UBSan: the same null-pointer offset for a binary PLY whose vertex element has 0 instances
+// (elements camera 1, vertex 0, face 3).
+TEST(FuzzRegression, PlyWithZeroVerticesIsAnEmptyCloud) {
+  const LoadedCloud c = ReadPly(Finding("ply_zero_vertices.ply"));
+  EXPECT_EQ(c.cloud.size(), 0U);
+  EXPECT_EQ(c.width, 0U);
+}
+
+// UBSan: year 4022 overflowed the int64 nanoseconds (signed overflow) instead of being refused.
+TEST(FuzzRegression, DateBeyondInt64NanosecondsIsRefused) {
+  const auto path = Finding("timestamps_year_4022_overflow.txt");
+  const std::string error = RuntimeErrorOf([&] { (void)ReadTimestamps(path); });
+  EXPECT_THAT(error, StartsWith(path.string() + ":2: expected a date-time"));
+  std::int64_t ns = 0;
+  EXPECT_FALSE(ParseDateTimeNs("4022-09-26 14:30:15.105801147", ns));
+  EXPECT_FALSE(ParseDateTimeNs("1677-09-21 00:00:00", ns));
+  EXPECT_TRUE(ParseDateTimeNs("2262-04-11 23:47:16.854775807", ns));
+  EXPECT_EQ(ns, INT64_MAX);
+  EXPECT_FALSE(ParseDateTimeNs("2262-04-11 23:47:16.854775808", ns));
+  EXPECT_TRUE(ParseDateTimeNs("1677-09-21 00:12:44", ns));
+  EXPECT_EQ(ns, -9'223'372'036'000'000'000);
+  EXPECT_FALSE(ParseDateTimeNs("1677-09-21 00:12:43.5", ns));
+}
+
+// A list as a mapping key escaped as yaml-cpp's "bad conversion", naming neither file nor line.
+TEST(FuzzRegression, CameraYamlListAsKeyNamesFileAndLine) {
+  const auto path = Finding("camera_yaml_list_as_key.yaml");
+  EXPECT_EQ(RuntimeErrorOf([&] { (void)ReadCameraYaml(path); }),
+            path.string() + ":1: a key must be a name, not a list or map");
+}
+
+// Timeout (> 1 s, then gigabytes): 8 lines of YAML aliases of aliases expand to 10^8 values.
+TEST(FuzzRegression, ConfigYamlAliasBombIsRefused) {
+  const auto path = Finding("config_yaml_alias_bomb.yaml");
+  EXPECT_EQ(
+      RuntimeErrorOf([&] { (void)ReadConfigFile(path); }),
+      path.string() + ": more than 10000 values once its aliases are expanded (not a config)");
+  // Aliases that stay small still read (and expand).
+  const nlohmann::json j = ParseConfigFile("a: &x [1, 2]\nb: *x\n", "small.yaml");
+  EXPECT_EQ(j.at("b"), nlohmann::json::array({1, 2}));
+}
+
+}  // namespace
+}  // namespace lidarclust::io
