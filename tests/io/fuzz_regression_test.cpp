@@ -39,11 +39,18 @@ TEST(FuzzRegression, EmptyKittiBinIsAnEmptyCloud) {
 }
 
 // UBSan: the same null-pointer offset for a binary PLY whose vertex element has 0 instances
-// (elements camera 1, vertex 0, face 3).
+// (elements camera 1, vertex 0, face 3), decoded before the trailing bytes were refused.
 TEST(FuzzRegression, PlyWithZeroVerticesIsAnEmptyCloud) {
-  const LoadedCloud c = ReadPly(Finding("ply_zero_vertices.ply"));
+  const auto path = Finding("ply_zero_vertices.ply");
+  EXPECT_EQ(RuntimeErrorOf([&] { (void)ReadPly(path); }),
+            path.string() + ": 152 bytes after the last element");
+  const LoadedCloud c = ParsePly(
+      "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n",
+      "empty.ply");
   EXPECT_EQ(c.cloud.size(), 0U);
   EXPECT_EQ(c.width, 0U);
+  EXPECT_EQ(c.height, 1U);
 }
 
 // UBSan: year 4022 overflowed the int64 nanoseconds (signed overflow) instead of being refused.
