@@ -31,7 +31,13 @@ def head_lines(data, n):
     return b"".join(data.splitlines(keepends=True)[:n])
 
 
+# config/preset_*.json are `lidarclust config [--preset study]` output after a 0 byte: kept.
+KEEP = os.path.join(OUT, "config")
+kept = {n: read(KEEP, n) for n in os.listdir(KEEP) if n.startswith("preset_")} \
+    if os.path.isdir(KEEP) else {}
 shutil.rmtree(OUT, ignore_errors=True)
+for n, data in kept.items():
+    put("config", n, data)
 
 # KITTI .bin: the first points of real scans; one with a NaN point; an empty file.
 scan = read(SHARED, "kitti_object", "velodyne", "000000.bin")
@@ -127,4 +133,12 @@ put("config", "kmeans.json", b"\x00" + b'{"cluster": "kmeans", "kmeans": {"num_c
     b'"seed": 3}, "ground": "plane", "roi": {"min_z_m": null}}')
 put("config", "dbscan.yaml", b"\x01cluster: dbscan\ndbscan:\n  eps_m: 0.5\n  min_points: 4\n"
     b"ground: regionwise\n")
+# The inputs of the findings (tests/fixtures/fuzz), so that every smoke run replays them.
+FOUND = os.path.join(FIX, "fuzz")
+put("timestamps", "finding_year_4022_overflow.txt",
+    read(FOUND, "timestamps_year_4022_overflow.txt"))
+put("kitti_bin", "finding_empty.bin", read(FOUND, "kitti_bin_empty.bin"))
+put("ply", "finding_zero_vertices.ply", read(FOUND, "ply_zero_vertices.ply"))
+put("camera_yaml", "finding_list_as_key.yaml", read(FOUND, "camera_yaml_list_as_key.yaml"))
+put("config", "finding_yaml_alias_bomb.yaml", b"\x01" + read(FOUND, "config_yaml_alias_bomb.yaml"))
 print("corpus written to", OUT, file=sys.stderr)
