@@ -20,6 +20,7 @@
 namespace lidarclust::io {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 using testing_util::RuntimeErrorOf;
@@ -85,6 +86,24 @@ TEST(FuzzRegression, ConfigYamlAliasBombIsRefused) {
   // Aliases that stay small still read (and expand).
   const nlohmann::json j = ParseConfigFile("a: &x [1, 2]\nb: *x\n", "small.yaml");
   EXPECT_EQ(j.at("b"), nlohmann::json::array({1, 2}));
+}
+
+// Crash (uncaught exception): a number beyond double ("1e999") in a JSON config threw
+// nlohmann's out_of_range, which the parse_error handler let through without the file's name.
+TEST(FuzzRegression, ConfigJsonNumberOverflowNamesTheFile) {
+  const auto path = Finding("config_json_number_overflow.json");
+  EXPECT_THAT(RuntimeErrorOf([&] { (void)ReadConfigFile(path); }),
+              AllOf(StartsWith(path.string() + ": not valid JSON: "),
+                    HasSubstr("number overflow parsing '1e999'")));
+}
+
+// ASan stack-overflow: an alias inside its own anchor made the YAML -> JSON conversion recurse
+// without end.
+TEST(FuzzRegression, ConfigYamlRecursiveAliasIsRefused) {
+  const auto path = Finding("config_yaml_recursive_alias.yaml");
+  EXPECT_EQ(
+      RuntimeErrorOf([&] { (void)ReadConfigFile(path); }),
+      path.string() + ": nested more than 64 levels deep (or an alias inside its own anchor)");
 }
 
 }  // namespace

@@ -37,21 +37,27 @@ nlohmann::json ScalarToJson(const YAML::Node& node) {
 /// laughs": 8 lines of `&b [*a, *a, ...]`) would otherwise expand to 10^8 and more.
 constexpr std::size_t kMaxYamlValues = 10'000;
 
-/// Thrown by YamlToJson past kMaxYamlValues (ReadConfigFile names the file).
-struct TooManyValues {};
+/// Nesting a YAML config may have (it has 4); an alias inside its own anchor ("&a [*a]") is a
+/// cycle that would otherwise recurse until the stack overflows.
+constexpr int kMaxYamlDepth = 64;
 
-nlohmann::json YamlToJson(const YAML::Node& node, std::size_t& values) {
+/// Thrown by YamlToJson past kMaxYamlValues or kMaxYamlDepth (ReadConfigFile names the file).
+struct TooManyValues {};
+struct TooDeep {};
+
+nlohmann::json YamlToJson(const YAML::Node& node, std::size_t& values, int depth = 0) {
   if (++values > kMaxYamlValues) throw TooManyValues{};
+  if (depth > kMaxYamlDepth) throw TooDeep{};
   switch (node.Type()) {
     case YAML::NodeType::Map: {
       nlohmann::json object = nlohmann::json::object();
       for (const auto& entry : node)
-        object[entry.first.as<std::string>()] = YamlToJson(entry.second, values);
+        object[entry.first.as<std::string>()] = YamlToJson(entry.second, values, depth + 1);
       return object;
     }
     case YAML::NodeType::Sequence: {
       nlohmann::json array = nlohmann::json::array();
-      for (const auto& item : node) array.push_back(YamlToJson(item, values));
+      for (const auto& item : node) array.push_back(YamlToJson(item, values, depth + 1));
       return array;
     }
     case YAML::NodeType::Scalar:
@@ -73,13 +79,18 @@ nlohmann::json ParseConfigFile(std::string_view text, const std::filesystem::pat
   if (ext == ".json") {
     try {
       j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
+      // parse_error, and out_of_range for a number beyond double ("1e999").
       throw std::runtime_error(path.string() + ": not valid JSON: " + e.what());
     }
   } else {
     try {
       std::size_t values = 0;
       j = YamlToJson(YAML::Load(std::string(text)), values);
+    } catch (const TooDeep&) {
+      throw std::runtime_error(path.string() + ": nested more than " +
+                               std::to_string(kMaxYamlDepth) +
+                               " levels deep (or an alias inside its own anchor)");
     } catch (const TooManyValues&) {
       throw std::runtime_error(path.string() + ": more than " + std::to_string(kMaxYamlValues) +
                                " values once its aliases are expanded (not a config)");
