@@ -117,10 +117,14 @@ std::string Rows(const M& m) {
 }  // namespace
 
 CameraYaml ReadCameraYaml(const std::filesystem::path& path) {
+  return ParseCameraYaml(ReadWholeFile(path), path);
+}
+
+CameraYaml ParseCameraYaml(std::string_view text, const std::filesystem::path& path) {
   const Reader reader(path);
   YAML::Node root;
   try {
-    root = YAML::Load(ReadWholeFile(path));
+    root = YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(
         fmt::format("{}:{}: not valid YAML: {}", path.string(), e.mark.line + 1, e.msg));
@@ -134,6 +138,10 @@ CameraYaml ReadCameraYaml(const std::filesystem::path& path) {
   YAML::Node projection_node;
   std::set<std::string> seen;
   for (const auto& entry : root) {
+    // A list or mapping as a key ("[1, 2]: 3") has no name (as<std::string> would throw a
+    // yaml-cpp error that names neither the file nor the problem).
+    if (!entry.first.IsScalar())
+      reader.Fail(entry.first, "a key must be a name, not a list or map");
     const std::string key = entry.first.as<std::string>();
     if (!seen.insert(key).second) reader.Fail(entry.first, fmt::format("{} given twice", key));
     const YAML::Node& value = entry.second;

@@ -33,17 +33,31 @@ nlohmann::json ScalarToJson(const YAML::Node& node) {
   return text;
 }
 
-nlohmann::json YamlToJson(const YAML::Node& node) {
+/// Values a YAML config may expand to. A config has about a hundred; aliases of aliases ("billion
+/// laughs": 8 lines of `&b [*a, *a, ...]`) would otherwise expand to 10^8 and more.
+constexpr std::size_t kMaxYamlValues = 10'000;
+
+/// Nesting a YAML config may have (it has 4); an alias inside its own anchor ("&a [*a]") is a
+/// cycle that would otherwise recurse until the stack overflows.
+constexpr int kMaxYamlDepth = 64;
+
+/// Thrown by YamlToJson past kMaxYamlValues or kMaxYamlDepth (ReadConfigFile names the file).
+struct TooManyValues {};
+struct TooDeep {};
+
+nlohmann::json YamlToJson(const YAML::Node& node, std::size_t& values, int depth = 0) {
+  if (++values > kMaxYamlValues) throw TooManyValues{};
+  if (depth > kMaxYamlDepth) throw TooDeep{};
   switch (node.Type()) {
     case YAML::NodeType::Map: {
       nlohmann::json object = nlohmann::json::object();
       for (const auto& entry : node)
-        object[entry.first.as<std::string>()] = YamlToJson(entry.second);
+        object[entry.first.as<std::string>()] = YamlToJson(entry.second, values, depth + 1);
       return object;
     }
     case YAML::NodeType::Sequence: {
       nlohmann::json array = nlohmann::json::array();
-      for (const auto& item : node) array.push_back(YamlToJson(item));
+      for (const auto& item : node) array.push_back(YamlToJson(item, values, depth + 1));
       return array;
     }
     case YAML::NodeType::Scalar:
@@ -56,18 +70,30 @@ nlohmann::json YamlToJson(const YAML::Node& node) {
 }  // namespace
 
 nlohmann::json ReadConfigFile(const std::filesystem::path& path) {
-  const std::string text = ReadWholeFile(path);
+  return ParseConfigFile(ReadWholeFile(path), path);
+}
+
+nlohmann::json ParseConfigFile(std::string_view text, const std::filesystem::path& path) {
   const auto ext = path.extension().string();
   nlohmann::json j;
   if (ext == ".json") {
     try {
       j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
+      // parse_error, and out_of_range for a number beyond double ("1e999").
       throw std::runtime_error(path.string() + ": not valid JSON: " + e.what());
     }
   } else {
     try {
-      j = YamlToJson(YAML::Load(text));
+      std::size_t values = 0;
+      j = YamlToJson(YAML::Load(std::string(text)), values);
+    } catch (const TooDeep&) {
+      throw std::runtime_error(path.string() + ": nested more than " +
+                               std::to_string(kMaxYamlDepth) +
+                               " levels deep (or an alias inside its own anchor)");
+    } catch (const TooManyValues&) {
+      throw std::runtime_error(path.string() + ": more than " + std::to_string(kMaxYamlValues) +
+                               " values once its aliases are expanded (not a config)");
     } catch (const YAML::Exception& e) {
       throw std::runtime_error(path.string() + ":" + std::to_string(e.mark.line + 1) +
                                ": not valid YAML: " + e.msg);

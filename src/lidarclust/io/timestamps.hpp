@@ -13,7 +13,8 @@ namespace lidarclust::io {
 
 /// Nanoseconds since 1970-01-01 00:00:00 of a `YYYY-MM-DD HH:MM:SS[.f...]` date-time (1 to 9
 /// fraction digits, taken as written: no time zone is applied, so only differences are
-/// meaningful for KITTI's local times). Returns false for any other text or an invalid date.
+/// meaningful for KITTI's local times). Returns false for any other text, an invalid date, or a
+/// date outside what int64 nanoseconds hold (about 1677-09-22 .. 2262-04-11).
 [[nodiscard]] bool ParseDateTimeNs(std::string_view text, std::int64_t& ns);
 
 /// Reads a KITTI `timestamps.txt`: one date-time per non-blank line (see ParseDateTimeNs),
@@ -28,5 +29,14 @@ namespace lidarclust::io {
 
 /// Reads either format, chosen by the first non-blank line (a date-time or a number).
 [[nodiscard]] std::vector<std::int64_t> ReadTimestamps(const std::filesystem::path& path);
+
+/// ReadKittiTimestamps, ReadSecondsTimestamps and ReadTimestamps on text already in memory;
+/// `path` only names the file in error messages.
+[[nodiscard]] std::vector<std::int64_t> ParseKittiTimestamps(std::string_view text,
+                                                             const std::filesystem::path& path);
+[[nodiscard]] std::vector<std::int64_t> ParseSecondsTimestamps(std::string_view text,
+                                                               const std::filesystem::path& path);
+[[nodiscard]] std::vector<std::int64_t> ParseTimestamps(std::string_view text,
+                                                        const std::filesystem::path& path);
 
 }  // namespace lidarclust::io
