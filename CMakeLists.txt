@@ -26,6 +26,7 @@ find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d dnn)
 
+include(cmake/LidarclustSanitize.cmake)  # LIDARCLUST_SANITIZE=address,undefined | thread
 include(cmake/LidarclustLayers.cmake)
 
 add_subdirectory(src)
@@ -40,3 +41,6 @@ if(LIDARCLUST_BUILD_BENCH)
 endif()
 
 include(cmake/LidarclustInstall.cmake)
+if(LIDARCLUST_BUILD_TESTS)
+  include(cmake/LidarclustConsumerTest.cmake)  # find_package(lidarclust) from an install
+endif()

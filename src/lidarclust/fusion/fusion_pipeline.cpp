@@ -118,6 +118,7 @@ FusionMethod ParseFusionMethod(std::string_view name) {
 
 std::vector<FusionMethod> AllFusionMethods() {
   std::vector<FusionMethod> out;
+  out.reserve(kMethodNames.size());
   for (const auto& entry : kMethodNames) out.push_back(entry.first);
   return out;
 }
@@ -158,6 +159,7 @@ FrustumScene PrepareFrustums(const PointCloud& cloud, const std::vector<Detectio
   scene.ground = std::move(ground.ground);
   clock.Lap("ground", ground.non_ground.size());
   std::vector<Eigen::Vector4f> boxes;
+  boxes.reserve(detections.size());
   for (const Detection& d : detections) boxes.push_back(d.box);
   scene.frustums = ComputeFrustums(cloud, ground.non_ground, projection, boxes, params.frustum);
   clock.Lap("frustum", scene.frustums.points.size());
