@@ -35,12 +35,12 @@ class HeaderParser {
       std::string_view rest = *line;
       const std::string_view keyword = PopToken(&rest);
       if (keyword.empty() || keyword.front() == '#') continue;
-      Entry entry{lines.line(), {}};
+      Entry entry{lines.Line(), {}};
       for (auto v = PopToken(&rest); !v.empty(); v = PopToken(&rest)) entry.values.push_back(v);
       if (keyword == "DATA") {
         ParseData(entry);
-        header_.data_offset = lines.offset();
-        header_.data_line = lines.line() + 1;
+        header_.data_offset = lines.Offset();
+        header_.data_line = lines.Line() + 1;
         found_data = true;
         break;
       }
@@ -55,7 +55,7 @@ class HeaderParser {
       }
       entries_.emplace(keyword, std::move(entry));
     }
-    if (!found_data) Fail(lines.line(), "the PCD header has no DATA line");
+    if (!found_data) Fail(lines.Line(), "the PCD header has no DATA line");
     CheckVersionAndViewpoint();
     BuildFields();
     BuildShape();

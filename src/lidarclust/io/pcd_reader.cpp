@@ -177,9 +177,9 @@ LoadedCloud ReadAscii(std::string_view data, const PcdHeader& h, const Selected&
     }
     if (tokens.empty()) continue;
     if (i == h.points)
-      Fail(path, lines.line(), "more data lines than POINTS " + std::to_string(h.points));
+      Fail(path, lines.Line(), "more data lines than POINTS " + std::to_string(h.points));
     if (tokens.size() != h.values_per_point) {
-      Fail(path, lines.line(),
+      Fail(path, lines.Line(),
            std::to_string(tokens.size()) + " values, expected " +
                std::to_string(h.values_per_point) + " (the sum of COUNT)");
     }
@@ -192,13 +192,13 @@ LoadedCloud ReadAscii(std::string_view data, const PcdHeader& h, const Selected&
       for (std::size_t k = 0; k < f.count; ++k, ++t) {
         if (&f == s.rgb) {
           const auto bits = ParseAsciiRgb(tokens[t], f);
-          if (!bits) Fail(path, lines.line(), "bad packed colour " + detail::Quoted(tokens[t]));
+          if (!bits) Fail(path, lines.Line(), "bad packed colour " + detail::Quoted(tokens[t]));
           color = detail::UnpackRgb(*bits);
           continue;
         }
         const auto value = detail::ParseScalar(tokens[t], f.type);
         if (!value) {
-          Fail(path, lines.line(),
+          Fail(path, lines.Line(),
                "bad value " + detail::Quoted(tokens[t]) + " for field " + f.name + " (" +
                    std::string(detail::ScalarName(f.type)) + ")");
         }
@@ -213,7 +213,7 @@ LoadedCloud ReadAscii(std::string_view data, const PcdHeader& h, const Selected&
     ++i;
   }
   if (i != h.points) {
-    Fail(path, lines.line(),
+    Fail(path, lines.Line(),
          "truncated: DATA ascii ends after " + std::to_string(i) + " of " +
              std::to_string(h.points) + " points");
   }

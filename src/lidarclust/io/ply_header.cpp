@@ -20,11 +20,11 @@ class HeaderParser {
     while (const auto line = lines.Next()) {
       std::string_view rest = *line;
       const std::string_view keyword = PopToken(&rest);
-      const std::size_t at = lines.line();
+      const std::size_t at = lines.Line();
       if (keyword == "comment" || keyword == "obj_info" || keyword.empty()) continue;
       if (keyword == "end_header") {
         if (!have_format) Fail(at, "the PLY header has no format line");
-        header_.data_offset = lines.offset();
+        header_.data_offset = lines.Offset();
         header_.data_line = at + 1;
         return std::move(header_);
       }
@@ -41,7 +41,7 @@ class HeaderParser {
                      " (expected format, comment, obj_info, element, property or end_header)");
       }
     }
-    Fail(lines.line(), "the PLY header has no end_header line");
+    Fail(lines.Line(), "the PLY header has no end_header line");
   }
 
  private:

@@ -152,13 +152,13 @@ LoadedCloud ReadAscii(std::string_view data, const PlyHeader& h, const Vertex& v
   const auto next = [&](ScalarType type, const PlyElement& e, const PlyProperty& p) {
     const auto token = tokens.Next();
     if (!token) {
-      Fail(path, tokens.line(),
+      Fail(path, tokens.Line(),
            "truncated: the data ends inside element " + e.name + " (declared count " +
                std::to_string(e.count) + ")");
     }
     const auto value = detail::ParseScalar(*token, type);
     if (!value) {
-      Fail(path, tokens.line(),
+      Fail(path, tokens.Line(),
            "bad value " + detail::Quoted(*token) + " for property " + p.name + " (" +
                std::string(detail::ScalarName(type)) + ")");
     }
@@ -174,7 +174,7 @@ LoadedCloud ReadAscii(std::string_view data, const PlyHeader& h, const Vertex& v
         continue;
       }
       const double length = next(p.count_type, e, p);
-      if (length < 0) Fail(path, tokens.line(), "negative list length in element " + e.name);
+      if (length < 0) Fail(path, tokens.Line(), "negative list length in element " + e.name);
       for (double k = 0; k < length; ++k) (void)next(p.type, e, p);
     }
   };
@@ -187,10 +187,10 @@ LoadedCloud ReadAscii(std::string_view data, const PlyHeader& h, const Vertex& v
     }
     // Each value takes at least one character and a separator: refuse counts the text cannot
     // hold before reserving memory for them.
-    if (e.count * 2 * e.properties.size() > tokens.remaining() + 1) {
+    if (e.count * 2 * e.properties.size() > tokens.Remaining() + 1) {
       Fail(path, e.line,
            "truncated: element vertex declares " + std::to_string(e.count) +
-               " vertices, the file has " + std::to_string(tokens.remaining()) + " bytes of data");
+               " vertices, the file has " + std::to_string(tokens.Remaining()) + " bytes of data");
     }
     detail::CloudBuilder builder(e.count, v.channels);
     std::vector<double> values(e.properties.size(), 0.0);
@@ -236,7 +236,7 @@ LoadedCloud ReadAscii(std::string_view data, const PlyHeader& h, const Vertex& v
     cloud = std::move(builder).Finish(e.count, 1);
   }
   if (const auto extra = tokens.Next()) {
-    Fail(path, tokens.line(), "data after the last element: " + detail::Quoted(*extra));
+    Fail(path, tokens.Line(), "data after the last element: " + detail::Quoted(*extra));
   }
   return cloud;
 }

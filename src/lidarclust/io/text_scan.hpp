@@ -25,9 +25,9 @@ class LineScanner {
   /// The next line, or nullopt at the end of the text.
   [[nodiscard]] std::optional<std::string_view> Next();
   /// Number of the line Next() returned last.
-  [[nodiscard]] std::size_t line() const { return next_line_ - 1; }
+  [[nodiscard]] std::size_t Line() const { return next_line_ - 1; }
   /// Byte offset just after the line Next() returned last (after its '\n').
-  [[nodiscard]] std::size_t offset() const { return pos_; }
+  [[nodiscard]] std::size_t Offset() const { return pos_; }
 
  private:
   std::string_view text_;
@@ -44,9 +44,9 @@ class TokenScanner {
   /// The next token, or nullopt when only whitespace is left.
   [[nodiscard]] std::optional<std::string_view> Next();
   /// Line of the token Next() returned last (or of the end of the text).
-  [[nodiscard]] std::size_t line() const { return line_; }
+  [[nodiscard]] std::size_t Line() const { return line_; }
   /// Bytes not yet scanned.
-  [[nodiscard]] std::size_t remaining() const { return text_.size() - pos_; }
+  [[nodiscard]] std::size_t Remaining() const { return text_.size() - pos_; }
 
  private:
   std::string_view text_;

@@ -217,6 +217,7 @@ cv::Mat3b RenderScene(const PointCloud& cloud, const Labels& labels,
   // Distance (and id) labels, nearest clusters first, never overlapping.
   if (style.distance_lines || style.cluster_ids) {
     std::vector<std::pair<float, std::int32_t>> by_distance;
+    by_distance.reserve(decorated.size());
     for (const auto& [unused, id] : decorated) {
       by_distance.emplace_back(clusters[static_cast<std::size_t>(id)].distance_m, id);
     }
