@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -12,6 +13,13 @@
 
 namespace lidarclust::fusion {
 namespace {
+
+/// Index of pixel (row, col), both >= 0, of a row-major image `cols` pixels wide (in size_t, so
+/// the product cannot overflow int).
+[[nodiscard]] std::size_t PixelIndex(int row, int col, int cols) {
+  return static_cast<std::size_t>(row) * static_cast<std::size_t>(cols) +
+         static_cast<std::size_t>(col);
+}
 
 /// Walks a range image along rows (kAlongRing, columns wrap) or columns (kAcrossRings).
 class RangeWalker {
@@ -50,7 +58,7 @@ class RangeWalker {
   }
 
   [[nodiscard]] float Range(int row, int col) const {
-    return image_.pixel_range_m[static_cast<std::size_t>(row * image_.cols + col)];
+    return image_.pixel_range_m[PixelIndex(row, col, image_.cols)];
   }
   [[nodiscard]] int Wrap(int col) const {
     return ((col % image_.cols) + image_.cols) % image_.cols;
@@ -76,7 +84,7 @@ EdgeMap FindJumps(const RangeImage& image, const RangeWalker& walk, const LidarE
               std::vector<std::int32_t>(pixels, -1)};
   for (int row = 0; row < image.rows; ++row) {
     for (int col = 0; col < image.cols; ++col) {
-      const auto pixel = static_cast<std::size_t>(row * image.cols + col);
+      const auto pixel = PixelIndex(row, col, image.cols);
       if (!image.Occupied(static_cast<int>(pixel))) continue;
       const float range = walk.Range(row, col);
       if (range > params.max_range_m) continue;
@@ -100,9 +108,9 @@ EdgeMap FindJumps(const RangeImage& image, const RangeWalker& walk, const LidarE
 bool Supported(const RangeImage& image, const RangeWalker& walk, const EdgeMap& map,
                const LidarEdgeParams& params, EdgeKind kind, int row, int col) {
   if (params.support_pixels == 0) return true;
-  const std::int8_t side = map.side[static_cast<std::size_t>(row * image.cols + col)];
+  const std::int8_t side = map.side[PixelIndex(row, col, image.cols)];
   const auto same = [&](int r, int c) {
-    return map.side[static_cast<std::size_t>(r * image.cols + walk.Wrap(c))] == side;
+    return map.side[PixelIndex(r, walk.Wrap(c), image.cols)] == side;
   };
   for (int d = -params.support_pixels; d <= params.support_pixels; ++d) {
     if (kind == EdgeKind::kAlongRing) {
@@ -150,7 +158,7 @@ LidarEdges FindLidarEdges(const PointCloud& cloud, const LidarEdgeParams& params
     const EdgeMap map = FindJumps(image, walk, params, kind);
     for (int row = 0; row < image.rows; ++row) {
       for (int col = 0; col < image.cols; ++col) {
-        const auto pixel = static_cast<std::size_t>(row * image.cols + col);
+        const auto pixel = PixelIndex(row, col, image.cols);
         if (map.side[pixel] == 0 || !Supported(image, walk, map, params, kind, row, col)) continue;
         const std::uint32_t near = image.pixel_point[pixel];
         const std::uint32_t far = image.pixel_point[static_cast<std::size_t>(map.far_pixel[pixel])];
