@@ -11,6 +11,6 @@ if [ ! -f "$build_dir/compile_commands.json" ]; then
 fi
 # The viewer's generated asset file is in the build dir, not in src/, so the filter skips it.
 run-clang-tidy -p "$build_dir" -j "$jobs" -quiet "$PWD/(src|apps)/" >"$build_dir/clang-tidy.log" 2>&1 \
-  || { grep -E "(error|warning):" "$build_dir/clang-tidy.log" | sort -u; \
+  || { sed 's/\x1b\[[0-9;]*m//g' "$build_dir/clang-tidy.log" | grep -E "(error|warning):" | sort -u; \
        echo "clang-tidy: findings above (full log: $build_dir/clang-tidy.log)"; exit 1; }
 echo "clang-tidy: src/ and apps/ clean"
