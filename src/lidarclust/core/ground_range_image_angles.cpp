@@ -64,15 +64,19 @@ Angles AngleImage(const PointCloud& cloud, const RangeImage& image,
   out.lowest.assign(static_cast<std::size_t>(cols), -1);
   // Per column: pixels seen so far and the last window of them (pixel, raw inclination).
   std::vector<int> seen(static_cast<std::size_t>(cols), 0);
-  std::vector<std::int32_t> slot_pixel(static_cast<std::size_t>(cols * window), -1);
+  std::vector<std::int32_t> slot_pixel(
+      static_cast<std::size_t>(cols) * static_cast<std::size_t>(window), -1);
   std::vector<float> slot_raw(slot_pixel.size(), 0.0F);
   const int mask = window - 1;
-  auto slot = [&](int c, int k) { return static_cast<std::size_t>(c * window + (k & mask)); };
+  auto slot = [&](int c, int k) {
+    return static_cast<std::size_t>(c) * static_cast<std::size_t>(window) +
+           static_cast<std::size_t>(k & mask);
+  };
   // Smooths the k-th pixel of column c, given n pixels of the column so far (k + half < n, or
   // n final).
   auto finalize = [&](int c, int k, int n) {
     const int h = std::min({half, k, n - 1 - k});
-    const float* ring = &slot_raw[static_cast<std::size_t>(c * window)];
+    const float* ring = &slot_raw[static_cast<std::size_t>(c) * static_cast<std::size_t>(window)];
     float sum = 0.0F;
     if (h == 2) {  // the paper's window of 5, unrolled
       sum = (17.0F * ring[k & mask] + 12.0F * (ring[(k - 1) & mask] + ring[(k + 1) & mask]) -

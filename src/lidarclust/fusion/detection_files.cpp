@@ -215,7 +215,9 @@ std::vector<Detection> ReadDetectionsCsv(const std::filesystem::path& path) {
       const std::string& t = f[it->second];
       const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), d.class_id);
       if (ec != std::errc() || ptr != t.data() + t.size()) {
-        throw std::runtime_error(where + "class_id '" + t + "' is not an integer");
+        std::string message = where;
+        message += "class_id '" + t + "' is not an integer";
+        throw std::runtime_error(message);
       }
     }
     out.push_back(std::move(d));

@@ -36,10 +36,11 @@ struct CalibLine {
 template <int R, int C>
 [[nodiscard]] Eigen::Matrix<double, R, C> CalibMatrix(const CalibLine& line,
                                                       const std::filesystem::path& path) {
-  const std::vector<double> v = CalibNumbers(line, static_cast<std::size_t>(R * C), path);
+  const std::vector<double> v = CalibNumbers(line, std::size_t{R} * C, path);
   Eigen::Matrix<double, R, C> m;
   for (int r = 0; r < R; ++r)
-    for (int c = 0; c < C; ++c) m(r, c) = v[static_cast<std::size_t>(r * C + c)];
+    for (int c = 0; c < C; ++c)
+      m(r, c) = v[static_cast<std::size_t>(r) * C + static_cast<std::size_t>(c)];
   return m;
 }
 

@@ -30,7 +30,7 @@ struct Selected {
   const PcdField* label = nullptr;
   const PcdField* rgb = nullptr;
 
-  [[nodiscard]] detail::Channels channels() const {
+  [[nodiscard]] detail::Channels SelectedChannels() const {
     return {
         .intensity = intensity != nullptr, .labels = label != nullptr, .colors = rgb != nullptr};
   }
@@ -164,7 +164,7 @@ LoadedCloud ReadAscii(std::string_view data, const PcdHeader& h, const Selected&
              std::to_string(min_bytes - 1) + " bytes, the file has " + std::to_string(data.size()) +
              " after the header");
   }
-  detail::CloudBuilder builder(h.points, s.channels());
+  detail::CloudBuilder builder(h.points, s.SelectedChannels());
   std::vector<std::string_view> tokens;
   tokens.reserve(h.values_per_point);
   detail::LineScanner lines(data, h.data_line);
