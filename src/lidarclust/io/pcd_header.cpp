@@ -67,7 +67,7 @@ class HeaderParser {
     throw std::runtime_error(path_.string() + ":" + std::to_string(line) + ": " + what);
   }
 
-  const Entry& Require(std::string_view keyword, std::size_t data_line) const {
+  [[nodiscard]] const Entry& Require(std::string_view keyword, std::size_t data_line) const {
     const auto it = entries_.find(keyword);
     if (it == entries_.end()) {
       Fail(data_line, "the PCD header has no " + std::string(keyword) + " line");
@@ -75,7 +75,7 @@ class HeaderParser {
     return it->second;
   }
 
-  std::uint64_t SingleCount(std::string_view keyword) const {
+  [[nodiscard]] std::uint64_t SingleCount(std::string_view keyword) const {
     const Entry& e = Require(keyword, header_.data_line - 1);
     const auto value = e.values.size() == 1 ? ParseCount(e.values[0]) : std::nullopt;
     if (!value) Fail(e.line, std::string(keyword) + " needs one non-negative integer");
