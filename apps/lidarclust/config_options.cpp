@@ -32,6 +32,7 @@ const std::map<std::string, ClusterMethod>& ClusterNames() {
 template <typename Map>
 std::vector<std::string> Keys(const Map& map) {
   std::vector<std::string> keys;
+  keys.reserve(map.size());
   for (const auto& [key, value] : map) keys.push_back(key);
   return keys;
 }

@@ -53,9 +53,9 @@ class BoxTree {
     clusters_.swap(sorted_clusters);
   }
 
-  const std::vector<Node>& nodes() const { return nodes_; }
-  const std::vector<Eigen::Vector3d>& points() const { return points_; }
-  const std::vector<std::int32_t>& clusters() const { return clusters_; }
+  [[nodiscard]] const std::vector<Node>& Nodes() const { return nodes_; }
+  [[nodiscard]] const std::vector<Eigen::Vector3d>& Points() const { return points_; }
+  [[nodiscard]] const std::vector<std::int32_t>& Clusters() const { return clusters_; }
 
   // Shrinks best2 to the squared distance from q to the nearest point of another cluster.
   void NearestOther(const Eigen::Vector3d& q, std::int32_t own, std::uint32_t id,
@@ -168,10 +168,10 @@ double MinInterClusterDistance(const GroupedPoints& groups) {
   // Queries share the best distance found so far as their search radius; the minimum itself is
   // exact whatever order the queries run in.
   std::atomic<double> global_best2{kInf};
-  tbb::parallel_for(std::size_t{0}, tree.points().size(), [&](std::size_t i) {
+  tbb::parallel_for(std::size_t{0}, tree.Points().size(), [&](std::size_t i) {
     double best2 = global_best2.load(std::memory_order_relaxed);
     const double before = best2;
-    tree.NearestOther(tree.points()[i], tree.clusters()[i], 0, best2);
+    tree.NearestOther(tree.Points()[i], tree.Clusters()[i], 0, best2);
     if (best2 < before) {
       double seen = global_best2.load(std::memory_order_relaxed);
       while (best2 < seen && !global_best2.compare_exchange_weak(seen, best2)) {
