@@ -3,12 +3,15 @@
 #include <fmt/core.h>
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <exception>
 #include <vector>
 
 #include "commands.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Main(int argc, char** argv) {
   using lidarclust::cli::Command;
   CLI::App app{"lidarclust: LiDAR ground removal, clustering, boxes and camera fusion"};
   app.set_version_flag("--version", LIDARCLUST_VERSION);
@@ -45,4 +48,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {  // from setting up the commands, or printing an error
+    std::fprintf(stderr, "lidarclust: error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "lidarclust: error: unknown exception\n");
+  }
+  return 1;
 }

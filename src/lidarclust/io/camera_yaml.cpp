@@ -28,7 +28,7 @@ class Reader {
     throw std::runtime_error(fmt::format("{}:{}: {}", path_.string(), node.Mark().line + 1, what));
   }
 
-  double Number(const YAML::Node& node, std::string_view key) const {
+  [[nodiscard]] double Number(const YAML::Node& node, std::string_view key) const {
     if (!node.IsScalar()) Fail(node, fmt::format("{}: expected a number", key));
     const std::string& text = node.Scalar();
     double value = 0.0;
@@ -44,8 +44,8 @@ class Reader {
   }
 
   /// A flat sequence of numbers of one of the allowed lengths.
-  std::vector<double> Numbers(const YAML::Node& node, std::string_view key,
-                              std::initializer_list<std::size_t> sizes) const {
+  [[nodiscard]] std::vector<double> Numbers(const YAML::Node& node, std::string_view key,
+                                            std::initializer_list<std::size_t> sizes) const {
     if (!node.IsSequence()) Fail(node, fmt::format("{}: expected a list of numbers", key));
     if (std::find(sizes.begin(), sizes.end(), node.size()) == sizes.end()) {
       Fail(node, fmt::format("{}: {} numbers, expected {}", key, node.size(), *sizes.begin()));
@@ -57,7 +57,8 @@ class Reader {
 
   /// A matrix written as R rows of C numbers: [[a, b], [c, d]].
   template <int R, int C>
-  Eigen::Matrix<double, R, C> Matrix(const YAML::Node& node, std::string_view key) const {
+  [[nodiscard]] Eigen::Matrix<double, R, C> Matrix(const YAML::Node& node,
+                                                   std::string_view key) const {
     if (!node.IsSequence() || node.size() != R) {
       Fail(node, fmt::format("{}: expected {} rows of {} numbers", key, R, C));
     }
@@ -70,7 +71,7 @@ class Reader {
     return m;
   }
 
-  const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] const std::filesystem::path& Path() const { return path_; }
 
  private:
   std::filesystem::path path_;

@@ -81,7 +81,7 @@ class HeaderParser {
     header_.elements.push_back(std::move(element));
   }
 
-  ScalarType Type(std::string_view name, std::size_t at) const {
+  [[nodiscard]] ScalarType Type(std::string_view name, std::size_t at) const {
     const auto type = PlyScalarType(name);
     if (!type) Fail(at, "unknown PLY property type " + Quoted(name));
     return *type;

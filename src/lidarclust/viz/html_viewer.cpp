@@ -1,7 +1,6 @@
 #include "lidarclust/viz/html_viewer.hpp"
 
 #include <bit>
-#include <cstring>
 #include <stdexcept>
 #include <string_view>
 
@@ -94,9 +93,9 @@ nlohmann::json ViewerData(const PointCloud& cloud, const Labels& labels,
   if (labels.size() != cloud.size()) {
     throw std::invalid_argument("ViewerData: labels must hold one label per point");
   }
-  std::vector<float> xyz(cloud.size() * 3);
-  if (!cloud.empty()) std::memcpy(xyz.data(), cloud.points.data(), xyz.size() * sizeof(float));
-  static_assert(sizeof(Point3f) == 3 * sizeof(float));
+  std::vector<float> xyz;
+  xyz.reserve(cloud.size() * 3);
+  for (const Point3f& p : cloud.points) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
   nlohmann::json colors = {
       {"cluster", Base64OfColors(PointColors(cloud, labels, ColorBy::kCluster))},
       {"height", Base64OfColors(PointColors(cloud, labels, ColorBy::kHeight, options.colors))},

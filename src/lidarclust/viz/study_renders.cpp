@@ -60,7 +60,7 @@ std::vector<NamedImage> RenderStudySequence(const PointCloud& cloud, const Pipel
   const Labels& labels = result.labels;
   const auto& clusters = result.clusters;
   std::vector<NamedImage> images;
-  auto add = [&](const std::string& name, SceneStyle style) {
+  auto add = [&](const std::string& name, const SceneStyle& style) {
     images.push_back({name, RenderScene(cloud, labels, clusters, camera, style)});
   };
   SceneStyle base = settings.scene;
