@@ -197,6 +197,7 @@ int RunFusionEval(const std::string& dataset_dir, const std::string& frame_list,
                 .count();
       }
       std::vector<eval::Detection> scored;
+      scored.reserve(detections.size());
       for (const auto& d : detections) {
         scored.push_back({d.box, eval::KittiClassOfDetectorClass(d.class_name)});
       }

@@ -39,8 +39,8 @@ class PlusPlusTree {
     for (std::size_t i = 0; i < points_.size(); ++i) closest_[i] = (points_[i] - c).squaredNorm();
     Refresh(0);
   }
-  double Potential() const { return sum_[0]; }
-  double PotentialWith(const Eigen::Vector3d& c, std::uint32_t id = 0) const {
+  [[nodiscard]] double Potential() const { return sum_[0]; }
+  [[nodiscard]] double PotentialWith(const Eigen::Vector3d& c, std::uint32_t id = 0) const {
     const Node& node = nodes_[id];
     if (!Reaches(c, id)) return sum_[id];
     if (node.left == 0) {
@@ -66,7 +66,7 @@ class PlusPlusTree {
     Summarise(id);
   }
   // The point at which the cumulative squared distance (in tree order) first exceeds r.
-  const Eigen::Vector3d& Sample(double r) const {
+  [[nodiscard]] const Eigen::Vector3d& Sample(double r) const {
     std::uint32_t id = 0;
     while (nodes_[id].left != 0) {
       const std::uint32_t left = nodes_[id].left;
@@ -121,7 +121,7 @@ class PlusPlusTree {
     return id;
   }
 
-  bool Reaches(const Eigen::Vector3d& c, std::uint32_t id) const {
+  [[nodiscard]] bool Reaches(const Eigen::Vector3d& c, std::uint32_t id) const {
     const Node& node = nodes_[id];
     const Eigen::Vector3d gap =
         (node.lo - c).cwiseMax(c - node.hi).cwiseMax(Eigen::Vector3d::Zero());
@@ -168,7 +168,7 @@ std::vector<Eigen::Vector3d> KMeansPlusPlusCenters(const std::vector<Eigen::Vect
   centers.push_back(points[UniformBelow(rng, points.size())]);
   tree.Start(centers.back());
   // scikit-learn's n_local_trials = 2 + int(np.log(n_clusters)).
-  const auto trials = static_cast<std::size_t>(2 + static_cast<int>(std::log(k)));
+  const std::size_t trials = 2 + static_cast<std::size_t>(std::log(k));
   std::vector<Eigen::Vector3d> candidates(trials);
   std::vector<double> potentials(trials);
   while (centers.size() < k) {

@@ -77,7 +77,7 @@ class OnnxDetector final : public Detector {
   /// The raw network output for an image, and the letterbox used (for tests and benches).
   [[nodiscard]] cv::Mat Forward(const cv::Mat& bgr_image, Letterbox& letterbox);
   /// The settings in use (class names resolved).
-  [[nodiscard]] const DetectorParams& params() const { return params_; }
+  [[nodiscard]] const DetectorParams& Params() const { return params_; }
 
  private:
   DetectorParams params_;

@@ -19,8 +19,11 @@ Letterbox MakeLetterbox(const cv::Mat& image, cv::Size input, LetterboxPlacement
   const cv::Size resized(std::min(input.width, static_cast<int>(image.cols * lb.scale)),
                          std::min(input.height, static_cast<int>(image.rows * lb.scale)));
   if (placement == LetterboxPlacement::kCentre) {
-    lb.pad_x = static_cast<float>((input.width - resized.width) / 2);
-    lb.pad_y = static_cast<float>((input.height - resized.height) / 2);
+    // Whole-pixel padding, as YOLOv5's letterbox: the integer division is meant.
+    const int pad_x_px = (input.width - resized.width) / 2;
+    const int pad_y_px = (input.height - resized.height) / 2;
+    lb.pad_x = static_cast<float>(pad_x_px);
+    lb.pad_y = static_cast<float>(pad_y_px);
   }
   lb.image = cv::Mat(input, image.type(), cv::Scalar::all(pad_value));
   cv::Mat target = lb.image(cv::Rect(static_cast<int>(lb.pad_x), static_cast<int>(lb.pad_y),

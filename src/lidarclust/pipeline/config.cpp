@@ -257,7 +257,7 @@ PipelineConfig ApplyConfigOverride(const PipelineConfig& base, std::string_view 
   nlohmann::json value = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (value.is_discarded()) value = text;  // a bare word: a string
   nlohmann::json patch = value;
-  std::string rest = key;
+  const std::string& rest = key;
   std::vector<std::string> parts;
   for (std::size_t start = 0;;) {
     const auto dot = rest.find('.', start);

@@ -105,7 +105,7 @@ class JsonReader {
   }
 
  private:
-  std::string Where(const std::string& key) const {
+  [[nodiscard]] std::string Where(const std::string& key) const {
     if (key.empty()) return path_.empty() ? "<config>" : path_;
     return path_.empty() ? key : path_ + "." + key;
   }
