@@ -22,8 +22,10 @@ void RoiParams::Validate() const {
     const std::string name = kAxis[axis];
     Require(!std::isnan(box_min_m[axis]), "box_min_m." + name + " is NaN");
     Require(!std::isnan(box_max_m[axis]), "box_max_m." + name + " is NaN");
-    Require(box_min_m[axis] <= box_max_m[axis],
-            "box_min_m." + name + " is above box_max_m." + name);
+    std::string above = "box_min_m." + name;
+    above += " is above box_max_m.";
+    above += name;
+    Require(box_min_m[axis] <= box_max_m[axis], above);
   }
   Require(!std::isnan(min_range_m) && min_range_m >= 0.0F, "min_range_m must be >= 0 (metres)");
   Require(!std::isnan(max_range_m) && max_range_m >= min_range_m,
