@@ -35,12 +35,12 @@ class HeaderParser {
       std::string_view rest = *line;
       const std::string_view keyword = PopToken(&rest);
       if (keyword.empty() || keyword.front() == '#') continue;
-      Entry entry{lines.line(), {}};
+      Entry entry{lines.Line(), {}};
       for (auto v = PopToken(&rest); !v.empty(); v = PopToken(&rest)) entry.values.push_back(v);
       if (keyword == "DATA") {
         ParseData(entry);
-        header_.data_offset = lines.offset();
-        header_.data_line = lines.line() + 1;
+        header_.data_offset = lines.Offset();
+        header_.data_line = lines.Line() + 1;
         found_data = true;
         break;
       }
@@ -55,7 +55,7 @@ class HeaderParser {
       }
       entries_.emplace(keyword, std::move(entry));
     }
-    if (!found_data) Fail(lines.line(), "the PCD header has no DATA line");
+    if (!found_data) Fail(lines.Line(), "the PCD header has no DATA line");
     CheckVersionAndViewpoint();
     BuildFields();
     BuildShape();
@@ -67,7 +67,7 @@ class HeaderParser {
     throw std::runtime_error(path_.string() + ":" + std::to_string(line) + ": " + what);
   }
 
-  const Entry& Require(std::string_view keyword, std::size_t data_line) const {
+  [[nodiscard]] const Entry& Require(std::string_view keyword, std::size_t data_line) const {
     const auto it = entries_.find(keyword);
     if (it == entries_.end()) {
       Fail(data_line, "the PCD header has no " + std::string(keyword) + " line");
@@ -75,7 +75,7 @@ class HeaderParser {
     return it->second;
   }
 
-  std::uint64_t SingleCount(std::string_view keyword) const {
+  [[nodiscard]] std::uint64_t SingleCount(std::string_view keyword) const {
     const Entry& e = Require(keyword, header_.data_line - 1);
     const auto value = e.values.size() == 1 ? ParseCount(e.values[0]) : std::nullopt;
     if (!value) Fail(e.line, std::string(keyword) + " needs one non-negative integer");
