@@ -3,6 +3,7 @@
 #   asan: every library, the CLI and every test program built with AddressSanitizer +
 #         UndefinedBehaviorSanitizer (-DLIDARCLUST_SANITIZE=address,undefined) in build/asan,
 #         and the whole ctest suite run there (the install/find_package consumer included).
+#   asan-core: the same build, but only test_io, test_core and test_pipeline (what CI runs).
 #   tsan: ThreadSanitizer build in build/tsan of the programs that run our parallel (TBB) code:
 #         test_core (K-means, Euclidean, DBSCAN, nearest neighbours, RANSAC, indices, voxel hash,
 #         each also with 1..8 threads), test_pipeline (the pipeline with TBB's default of one
@@ -29,6 +30,19 @@ if [ "$what" = asan ] || [ "$what" = all ]; then
   ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     ctest --test-dir build/asan --output-on-failure -j "$jobs"
+fi
+
+if [ "$what" = asan-core ]; then
+  # The subset CI runs: the parsers (test_io, the fuzzers' regression inputs among them), the
+  # algorithms (test_core) and the pipeline (test_pipeline), each clean under ASan + UBSan.
+  echo "== AddressSanitizer + UndefinedBehaviorSanitizer (build/asan): test_io, test_core, test_pipeline"
+  configure build/asan address,undefined
+  cmake --build build/asan -j "$jobs" --target test_io test_core test_pipeline
+  for program in test_io test_core test_pipeline; do
+    ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1 \
+    UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+      "build/asan/tests/$program" --gtest_brief=1
+  done
 fi
 
 if [ "$what" = tsan ] || [ "$what" = all ]; then

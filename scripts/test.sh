@@ -15,4 +15,6 @@ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLIDARCLUST_WERR
 cmake --build "$build_dir" -j "$jobs"
 
 echo "== tests"
-ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+# The 100-million-point limit test (label `large`, minutes and ~6 GB) runs on its own in CI:
+#   ctest --test-dir build/test -L large --output-on-failure
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" -LE large
