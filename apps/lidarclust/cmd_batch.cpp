@@ -87,6 +87,7 @@ int RunBatchCommand(const BatchOptions& o) {
   if (o.max_memory > 0) {
     // Frames run in parallel, one per thread: that many clouds are held at once.
     std::vector<std::filesystem::path> scans;
+    scans.reserve(frames.size());
     for (const auto& frame : frames) scans.push_back(frame.scan);
     const auto at_once = o.threads > 0 ? static_cast<std::size_t>(o.threads)
                                        : std::max(1U, std::thread::hardware_concurrency());

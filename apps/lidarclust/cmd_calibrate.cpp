@@ -156,6 +156,7 @@ int RunExtrinsic(const ExtrinsicOptions& options) {
   if (!options.init.empty()) init = fusion::CameraFromYaml(io::ReadCameraYaml(options.init));
   const std::vector<int> ids = ParseFrames(options.frames);
   std::vector<fusion::ExtrinsicFrame> frames;
+  frames.reserve(ids.size());
   for (const int id : ids) frames.push_back(LoadFrame(options.data, id, options.camera, init));
   const auto start = std::chrono::steady_clock::now();
   const fusion::ExtrinsicRefinement result = fusion::RefineExtrinsic(frames);

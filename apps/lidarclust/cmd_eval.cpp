@@ -262,6 +262,7 @@ void AddEvalCommand(CLI::App& app) {
       std::vector<std::filesystem::path> scans;
       const auto frames = eval::SelectFrames(eval::DiscoverDataset(o->dataset),
                                              eval::ParseFrameSelection(o->frames));
+      scans.reserve(frames.size());
       for (const auto& frame : frames) scans.push_back(frame.scan);
       CheckMemoryLimit(scans, MaxPipelineBytesPerPoint(), 1, o->max_memory);
     }

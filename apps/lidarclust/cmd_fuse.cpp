@@ -105,7 +105,7 @@ std::filesystem::path WriteOverlay(const std::string& dir, const std::string& fr
   }
   viz::OverlayStyle style;
   style.color_by = viz::OverlayColorBy::kCluster;
-  const auto path = std::filesystem::path(dir) / (frame + "_overlay.png");
+  auto path = std::filesystem::path(dir) / (frame + "_overlay.png");
   viz::WritePng(path, viz::RenderCameraOverlay(image, camera, cloud, result.labels, clusters, {},
                                                boxes, style));
   return path;

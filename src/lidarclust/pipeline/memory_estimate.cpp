@@ -10,11 +10,9 @@ std::uint64_t PipelineBytesPerPoint(const PipelineConfig& config) {
   // `lidarclust run` on a 9.8-million-point scan), times about 1.25, rounded up to 16.
   std::uint64_t bytes = 0;
   switch (config.cluster) {
-    case ClusterMethod::kEuclidean:
-      bytes = 64;  // measured 52: cell keys and order, union-find parents, labels, index lists
-      break;
-    case ClusterMethod::kDbscan:
-      bytes = 64;  // measured 49
+    case ClusterMethod::kEuclidean:  // measured 52: cell keys and order, union-find, labels
+    case ClusterMethod::kDbscan:     // measured 49
+      bytes = 64;
       break;
     case ClusterMethod::kKMeans:
       bytes = 80;  // measured 60 (study preset): standardised copies, labels, distances
