@@ -8,9 +8,9 @@ import struct
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SHARED = os.path.join(ROOT, "..", "shared", "data")
+SHARED = os.environ.get("LIDARCLUST_SHARED_DATA_DIR", os.path.join(ROOT, "..", "shared", "data"))
 if not os.path.isdir(SHARED):
-    SHARED = "/work/shared/data"
+    sys.exit(f"{SHARED}: no shared data (set LIDARCLUST_SHARED_DATA_DIR)")
 FIX = os.path.join(ROOT, "tests", "fixtures")
 OUT = os.path.join(ROOT, "fuzz", "corpus")
 
