@@ -285,6 +285,33 @@ TEST(RegionGround, CarRoofsAreNeverGround) {
   EXPECT_EQ(BoxPointsAsGround(scan, mask, 0.3F), 0U);
 }
 
+TEST(RegionGround, FlatRoadInTheBinsOfAnEmbankmentFootIsGroundThroughBorrowedPlanes) {
+  // The road ends 15 m ahead at the foot of an embankment (30 and 45 degrees). The bins of the
+  // ring holding the foot are too steep for a plane of their own, so without borrowing the road
+  // in them is lost; the flat bins inwards lend their plane, which runs through those bins'
+  // lowest points. (Measured: recall 0.936 / 0.932 without, 1.000 with.)
+  for (const float slope : {0.58F, 1.0F}) {
+    constexpr float kFoot = 15.0F;
+    Scene scene;
+    scene.ground = {Flat(), {-kSensorHeight - slope * kFoot, slope, 0.0F, 1.0F, 0.0F, kFoot}};
+    const Scan scan = CastScan(scene);
+    RegionGroundParams without;
+    without.borrow_neighbour_ground = false;
+    const auto off = Mask(scan.cloud.size(), SegmentAll(scan.cloud, without));
+    const auto on = Mask(scan.cloud.size(), SegmentAll(scan.cloud));
+    const auto road_before_foot = [&](std::size_t i) {
+      const Point3f& p = scan.cloud.points[i];
+      return p.x() > kFoot - 4.0F && p.x() < kFoot && std::fabs(p.y()) < 4.0F;
+    };
+    const Score before = ScoreWhere(scan, off, road_before_foot);
+    const Score after = ScoreWhere(scan, on, road_before_foot);
+    EXPECT_GT(after.truth, 900U);
+    EXPECT_LT(before.Recall(), 0.95) << "slope " << slope;
+    EXPECT_GE(after.Recall(), 0.999) << "slope " << slope;
+    EXPECT_GE(after.Precision(), 0.999) << "slope " << slope;
+  }
+}
+
 TEST(RegionGround, AllGroundCloudIsGround) {
   Scene scene;
   scene.ground = {Flat()};

@@ -119,8 +119,8 @@ TEST(FusionPipeline, OracleAccuracyOnTheFullScansGolden) {
   EXPECT_EQ(seeded.associated, seeded.instances);
   EXPECT_EQ(Score("0-19", FusionMethod::kEuclidean).correct, 35);  // METRICS.md: 0.814 = 35/43
   EXPECT_EQ(Score("0-19", FusionMethod::kDbscan).correct, 33);
-  EXPECT_EQ(Score("0-19", FusionMethod::kKMeansRandom).correct, 27);
-  EXPECT_EQ(Score("0-19", FusionMethod::kKMeansPlusPlus).correct, 30);
+  EXPECT_EQ(Score("0-19", FusionMethod::kKMeansRandom).correct, 25);
+  EXPECT_EQ(Score("0-19", FusionMethod::kKMeansPlusPlus).correct, 29);
   // The camera-frustum scan 000134: 11 counted detections, 7 pedestrians and cyclists.
   const eval::FusionCounts frustum_scan = Score("134", FusionMethod::kSeededKMeans);
   EXPECT_EQ(frustum_scan.detections - frustum_scan.ignored, 11);

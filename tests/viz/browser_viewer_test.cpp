@@ -204,20 +204,21 @@ TEST_F(BrowserViewerTest, LoadsDrawsAndSelectsAClusterFromTheTable) {
   click(box[0], box[1]);
   ASSERT_TRUE(WaitUntil(chrome, session, "document.getElementById('show-ground').checked", 30s));
 
-  // Click the row of cluster 3 with real mouse events.
+  // Click the row of cluster 4 (in the sample: a 1,800-point object 19.7 m away, filling a fair
+  // part of the view once the camera has flown to it) with real mouse events.
   const json rect = Evaluate(chrome, session,
                              "(() => { const r = document.querySelector('#clusters tbody "
-                             "tr[data-id=\"3\"]').getBoundingClientRect(); return [r.x + r.width "
+                             "tr[data-id=\"4\"]').getBoundingClientRect(); return [r.x + r.width "
                              "/ 2, r.y + r.height / 2]; })()");
   const double cx = rect[0], cy = rect[1];
   EXPECT_GT(cx, first.cols - kPanelWidthPx);
   click(cx, cy);
   ASSERT_TRUE(WaitUntil(chrome, session,
-                        "lidarclustViewer.state.selected === 3 && "
+                        "lidarclustViewer.state.selected === 4 && "
                         "!lidarclustViewer.state.animating",
                         60s));
   EXPECT_EQ(Evaluate(chrome, session,
-                     "document.querySelector('#clusters tbody tr[data-id=\"3\"]')"
+                     "document.querySelector('#clusters tbody tr[data-id=\"4\"]')"
                      ".classList.contains('selected')"),
             json(true));
   EXPECT_EQ(Evaluate(chrome, session, "document.querySelectorAll('tr.selected').length"), json(1));
@@ -227,7 +228,7 @@ TEST_F(BrowserViewerTest, LoadsDrawsAndSelectsAClusterFromTheTable) {
   // translucent yellow highlight box over it, which was not there before.
   const cv::Mat3b second = Screenshot(chrome, session);
   cv::imwrite((*dir_ / "selected.png").string(), second);
-  const json at = Evaluate(chrome, session, "lidarclustViewer.screenOf(3)");
+  const json at = Evaluate(chrome, session, "lidarclustViewer.screenOf(4)");
   const cv::Point centre(static_cast<int>(at[0].get<double>()),
                          static_cast<int>(at[1].get<double>()));
   EXPECT_NEAR(centre.x, view.width / 2, view.width / 20);

@@ -64,19 +64,21 @@ GroundSegmentation SegmentGroundRegionwise(const PointCloud& cloud, const Indice
   if (summary != nullptr) *summary = Summarize(decisions);
 
   // The points of ground bins near or below their plane are ground (points far below are
-  // reflections, which must not reach clustering either).
+  // reflections, which must not reach clustering either); so are those of the other bins near
+  // or below the plane they borrowed from a neighbour.
   std::vector<std::uint8_t>& is_ground = workspace.is_ground;
   is_ground.assign(subset.size(), 0);
   for (std::uint32_t b = 0; b < grid.BinCount(); ++b) {
-    if (decisions.verdicts[b] != detail::BinVerdict::kGround) continue;
-    const detail::BinPlane& plane = decisions.planes[b];
+    const bool own = decisions.verdicts[b] == detail::BinVerdict::kGround;
+    if (!own && !decisions.borrowed_planes[b].valid) continue;
+    const detail::BinPlane& plane = own ? decisions.planes[b] : decisions.borrowed_planes[b];
     const float limit = params.plane_distance_m;
     for (std::uint32_t i = binned.begin[b]; i < binned.begin[b + 1]; ++i) {
       is_ground[binned.position[i]] =
           plane.Distance(binned.x[i], binned.y[i], binned.z[i]) < limit ? 1 : 0;
     }
     const detail::BinPlane& upper = decisions.upper_planes[b];
-    if (!upper.valid) continue;
+    if (!own || !upper.valid) continue;
     for (std::uint32_t i = binned.begin[b]; i < binned.begin[b + 1]; ++i) {
       if (upper.Distance(binned.x[i], binned.y[i], binned.z[i]) < limit) {
         is_ground[binned.position[i]] = 1;

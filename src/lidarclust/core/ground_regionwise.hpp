@@ -70,6 +70,12 @@ struct RegionGroundParams {
   /// A second plane in a ground bin, at most this far above its first (a sidewalk beyond a curb
   /// inside the bin), is ground as well; 0 disables the second plane, metres.
   float max_curb_height_m = 0.2F;
+  /// A bin that is not ground (a car or a bush takes most of it) borrows the plane of a flat
+  /// reference bin next to it (inwards, outwards or either side in its ring) when that plane
+  /// runs through the bin's own lowest points (their median within plane_distance_m of it):
+  /// then its points near or below that plane are ground. Without it, the road around a car
+  /// in the same bin stays in the cloud and joins the car's cluster.
+  bool borrow_neighbour_ground = true;
 
   /// Settings for a sensor by name: "HDL-64E" (KITTI), "VLP-16", "VLP-32". Set sensor_height_m
   /// to the mounting height afterwards when it is not KITTI's. Throws std::invalid_argument

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <limits>
 #include <numbers>
+#include <vector>
 
 #include "lidarclust/core/ground_regionwise.hpp"
 
@@ -104,6 +107,70 @@ Eigen::Vector3f InnerReferenceNormal(const ConcentricZoneGrid& grid, const BinDe
   return Eigen::Vector3f::UnitZ();
 }
 
+/// Median height above `plane` of the lowest min(n, seed_lowest_points) points of a bin
+/// (points more than noise_below_ground_m under it ignored as reflections); NaN when none is
+/// left. The heights go through scratch.heights.
+float LowestMedianAbove(const BinPlane& plane, const float* x, const float* y, const float* z,
+                        std::size_t n, const RegionGroundParams& params, FitScratch& scratch) {
+  std::vector<float>& heights = scratch.heights;
+  heights.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const float h = plane.Distance(x[i], y[i], z[i]);
+    if (h >= -params.noise_below_ground_m) heights.push_back(h);
+  }
+  if (heights.empty()) return std::numeric_limits<float>::quiet_NaN();
+  const std::size_t k = std::min<std::size_t>(heights.size(), params.seed_lowest_points);
+  const auto kth = heights.begin() + static_cast<std::ptrdiff_t>(k - 1);
+  std::nth_element(heights.begin(), kth, heights.end());
+  const auto mid = heights.begin() + static_cast<std::ptrdiff_t>(k / 2);
+  std::nth_element(heights.begin(), mid, kth + 1);
+  return *mid;
+}
+
+/// For bin b, which is not ground: the plane of the flat reference bin next to it (the nearest
+/// reference inwards within two rings, the ring outwards, the sectors either side) that runs
+/// closest to the bin's own lowest points, if within plane_distance_m of them; else invalid.
+BinPlane BorrowNeighbourPlane(const ConcentricZoneGrid& grid, const BinnedPoints& binned,
+                              const BinDecisions& decisions, std::uint32_t b,
+                              const RegionGroundParams& params, FitScratch& scratch) {
+  const ZoneBin& bin = grid.Bin(b);
+  const float width = bin.azimuth_end_rad - bin.azimuth_begin_rad;
+  const float middle = bin.azimuth_begin_rad + 0.5F * width;
+  std::array<std::uint32_t, 6> candidates{};
+  std::size_t count = 0;
+  const auto add = [&](std::uint32_t c) {
+    if (c == b || decisions.reference[c] == 0) return;
+    if (std::find(candidates.begin(), candidates.begin() + count, c) ==
+        candidates.begin() + count) {
+      candidates[count++] = c;
+    }
+  };
+  for (std::uint32_t step = 1; step <= 2 && step <= bin.global_ring; ++step) {
+    add(grid.BinAt(bin.global_ring - step, middle));
+  }
+  if (bin.global_ring + 1 < grid.RingCount()) add(grid.BinAt(bin.global_ring + 1, middle));
+  const float before = bin.azimuth_begin_rad - 0.5F * width;
+  const float after = bin.azimuth_end_rad + 0.5F * width;
+  add(grid.BinAt(bin.global_ring, before < 0.0F ? before + kTwoPi : before));
+  add(grid.BinAt(bin.global_ring, after >= kTwoPi ? after - kTwoPi : after));
+
+  const std::uint32_t first = binned.begin[b];
+  const std::uint32_t n = binned.begin[b + 1] - first;
+  BinPlane best;
+  float best_gap = params.plane_distance_m;
+  for (std::size_t k = 0; k < count; ++k) {
+    const BinPlane& plane = decisions.planes[candidates[k]];
+    const float gap =
+        std::fabs(LowestMedianAbove(plane, binned.x.data() + first, binned.y.data() + first,
+                                    binned.z.data() + first, n, params, scratch));
+    if (gap <= best_gap) {  // false for NaN
+      best_gap = gap;
+      best = plane;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 BinDecisions DecideBins(const ConcentricZoneGrid& grid, const BinnedPoints& binned,
@@ -114,6 +181,7 @@ BinDecisions DecideBins(const ConcentricZoneGrid& grid, const BinnedPoints& binn
   out.verdicts.assign(bin_count, BinVerdict::kTooFewPoints);
   out.reference.assign(bin_count, 0);
   out.upper_planes.resize(bin_count);
+  out.borrowed_planes.resize(bin_count);
   const float min_normal_z = CosDeg(params.max_slope_deg);
   const float min_reference_normal_z = CosDeg(params.max_reference_slope_deg);
   BinFitSettings fit;
@@ -166,6 +234,13 @@ BinDecisions DecideBins(const ConcentricZoneGrid& grid, const BinnedPoints& binn
                         params.max_curb_height_m;
       out.upper_planes[b] = upper;
     }
+  }
+  if (!params.borrow_neighbour_ground) return out;
+  // Second pass, once every reference is known (so the ring outwards counts too); borrowed
+  // planes are never lent on.
+  for (std::uint32_t b = 0; b < bin_count; ++b) {
+    if (out.verdicts[b] == BinVerdict::kGround || binned.begin[b + 1] == binned.begin[b]) continue;
+    out.borrowed_planes[b] = BorrowNeighbourPlane(grid, binned, out, b, params, scratch);
   }
   return out;
 }

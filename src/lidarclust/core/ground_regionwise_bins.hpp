@@ -37,6 +37,9 @@ struct BinDecisions {
   /// The second, higher ground plane of a ground bin (a sidewalk beyond a curb); valid only
   /// where accepted.
   std::vector<BinPlane> upper_planes;
+  /// The plane a bin that is not ground borrowed from a reference bin next to it
+  /// (RegionGroundParams::borrow_neighbour_ground); valid only where borrowed.
+  std::vector<BinPlane> borrowed_planes;
 };
 
 /// Fits every bin (R-GPF) and judges it, rings from the sensor outwards.

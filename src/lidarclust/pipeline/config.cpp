@@ -49,6 +49,7 @@ void Visit(V& v, RegionGroundParams& p) {
   v("max_rise_m", p.max_rise_m);
   v("max_grade", p.max_grade);
   v("max_step_m", p.max_step_m);
+  v("borrow_neighbour_ground", p.borrow_neighbour_ground);
 }
 template <typename V>
 void Visit(V& v, RangeImageParams& p) {
