@@ -13,6 +13,7 @@
 #include "lidarclust/io/camera_yaml.hpp"
 #include "lidarclust/io/config_file.hpp"
 #include "lidarclust/io/kitti_bin.hpp"
+#include "lidarclust/io/kitti_object.hpp"
 #include "lidarclust/io/ply.hpp"
 #include "lidarclust/io/timestamps.hpp"
 #include "test_paths.hpp"
@@ -104,6 +105,16 @@ TEST(FuzzRegression, ConfigYamlRecursiveAliasIsRefused) {
   EXPECT_EQ(
       RuntimeErrorOf([&] { (void)ReadConfigFile(path); }),
       path.string() + ": nested more than 64 levels deep (or an alias inside its own anchor)");
+}
+
+// libFuzzer timeout (> 1 s) in the 2026-12-15 campaign at 8.9 million runs of kitti_label, with
+// the machine at load average 7: the stack was AddressSanitizer returning its quarantine to the
+// kernel (madvise), not the parser, and the input replays in 11 ms. Kept so that it keeps
+// parsing to the same clear error (its 57th line is cut short).
+TEST(FuzzRegression, KittiLabelCampaignTimeoutInputFailsClearly) {
+  const auto path = Finding("kitti_label_campaign_timeout_under_load.txt");
+  EXPECT_EQ(RuntimeErrorOf([&] { (void)ReadKittiLabels(path); }),
+            path.string() + ":57: 6 fields, expected 15 (16 with a score)");
 }
 
 }  // namespace
