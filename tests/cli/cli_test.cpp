@@ -1,9 +1,7 @@
 // The command line end to end: bad input gives one clear line and a non-zero exit with no
 // output files left; the sample run writes every output with the expected content.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +12,7 @@
 #include "lidarclust/io/atomic_file.hpp"
 #include "lidarclust/io/cloud_file.hpp"
 #include "lidarclust/io/pred.hpp"
+#include "run_cli.hpp"
 #include "test_paths.hpp"
 
 namespace lidarclust {
@@ -21,22 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandOutput {
-  int exit_code = -1;
-  std::string out;  // stdout and stderr together
-};
+using CommandOutput = testing::CliOutput;
 
-CommandOutput RunCli(const std::string& args) {
-  const std::string command = testing::CliPath().string() + " " + args + " 2>&1";
-  CommandOutput result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.out += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+CommandOutput RunCli(const std::string& args) { return testing::RunLidarclust(args); }
 
 class CliTest : public ::testing::Test {
  protected:

@@ -1,16 +1,13 @@
 // `lidarclust eval` end to end through the built executable.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
-
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include "lidarclust/io/atomic_file.hpp"
+#include "run_cli.hpp"
 #include "test_paths.hpp"
 
 namespace lidarclust {
@@ -18,32 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
+using CliRun = testing::CliOutput;
 
-CliRun RunCli(const std::string& args) {
-  // One file per call and process: ctest runs the tests of this file in parallel processes.
-  static int calls = 0;
-  const fs::path err_file =
-      fs::temp_directory_path() / ("lidarclust_eval_cli_stderr_" + std::to_string(::getpid()) +
-                                   "_" + std::to_string(++calls) + ".txt");
-  const std::string command =
-      testing::CliPath().string() + " eval " + args + " 2>" + err_file.string();
-  CliRun r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = io::ReadWholeFile(err_file);
-  fs::remove(err_file);
-  return r;
-}
+CliRun RunCli(const std::string& args) { return testing::RunLidarclustSplit("eval " + args); }
 
 TEST(CliEval, GroundTruthOnKittiObjectPrintsTheCeilingAndWritesJson) {
   const fs::path json = fs::temp_directory_path() / "lidarclust_eval_cli.json";

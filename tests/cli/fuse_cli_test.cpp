@@ -50,9 +50,9 @@ TEST(FuseCli, OracleBoxesGiveSixCarsWithDistancesAndTheThreeFiles) {
   const fs::path out = TempDir("oracle");
   const Output r = RunCli("fuse " + Frame8() + " --oracle " +
                           (Kitti() / "label_2" / "000008.txt").string() + " --out " + out.string());
-  ASSERT_EQ(r.exit_code, 0) << r.text;
-  EXPECT_NE(r.text.find("6 detections"), std::string::npos) << r.text;
-  EXPECT_NE(r.text.find("distance_m"), std::string::npos);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("6 detections"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("distance_m"), std::string::npos);
   const auto objects = nlohmann::json::parse(io::ReadWholeFile(out / "objects.json"));
   ASSERT_EQ(objects["objects"].size(), 6U);
   for (const auto& o : objects["objects"]) {
@@ -93,9 +93,9 @@ TEST(FuseCli, RealDetectorPrintsTheCarsItFound) {
       RunCli("fuse " + Frame8() + " --detector " +
              (testing::SharedDataDir() / "models" / "yolox_nano" / "yolox_nano.onnx").string() +
              " --threads 1 --out " + out.string());
-  ASSERT_EQ(r.exit_code, 0) << r.text;
-  EXPECT_NE(r.text.find(" car "), std::string::npos) << r.text;
-  EXPECT_NE(r.text.find("detector"), std::string::npos);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find(" car "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("detector"), std::string::npos);
   const auto objects = nlohmann::json::parse(io::ReadWholeFile(out / "objects.json"));
   EXPECT_GE(objects["objects"].size(), 6U);
   fs::remove_all(out);
@@ -116,8 +116,8 @@ TEST(FuseCli, CameraYamlGivesTheSameObjectsAsTheKittiCalib) {
   const Output a = RunCli("fuse " + Frame8() + oracle + " --out " + out_kitti.string());
   const Output b =
       RunCli("fuse " + scan_image + yaml.string() + oracle + " --out " + out_yaml.string());
-  ASSERT_EQ(a.exit_code, 0) << a.text;
-  ASSERT_EQ(b.exit_code, 0) << b.text;
+  ASSERT_EQ(a.exit_code, 0) << a.out;
+  ASSERT_EQ(b.exit_code, 0) << b.out;
   EXPECT_EQ(io::ReadWholeFile(out_kitti / "000008.pred"),
             io::ReadWholeFile(out_yaml / "000008.pred"));
   EXPECT_EQ(io::ReadWholeFile(out_kitti / "000008.txt"),
@@ -127,8 +127,8 @@ TEST(FuseCli, CameraYamlGivesTheSameObjectsAsTheKittiCalib) {
   const Output c =
       RunCli("fuse " + scan_image + yaml.string() + oracle + " --out " + out_bad.string());
   EXPECT_EQ(c.exit_code, 1);
-  EXPECT_NE(c.text.find("image_size 640x480 is not the image's 1242x375"), std::string::npos)
-      << c.text;
+  EXPECT_NE(c.out.find("image_size 640x480 is not the image's 1242x375"), std::string::npos)
+      << c.out;
   EXPECT_FALSE(fs::exists(out_bad));
   fs::remove_all(out_kitti);
   fs::remove_all(out_yaml);
@@ -138,24 +138,24 @@ TEST(FuseCli, CameraYamlGivesTheSameObjectsAsTheKittiCalib) {
 TEST(FuseCli, BadInputIsOneLineAndExitOne) {
   const Output none = RunCli("fuse " + Frame8() + " --out " + TempDir("none").string());
   EXPECT_EQ(none.exit_code, 1);
-  EXPECT_NE(none.text.find("exactly one of --detector, --detections, --oracle"), std::string::npos)
-      << none.text;
+  EXPECT_NE(none.out.find("exactly one of --detector, --detections, --oracle"), std::string::npos)
+      << none.out;
   const Output missing = RunCli("fuse " + Frame8() + " --detections /nonexistent.json");
   EXPECT_EQ(missing.exit_code, 1);
-  EXPECT_NE(missing.text.find("/nonexistent.json"), std::string::npos);
+  EXPECT_NE(missing.out.find("/nonexistent.json"), std::string::npos);
   EXPECT_FALSE(fs::exists(TempDir("none")));
 }
 
 TEST(FuseCli, EvalFusionModePrintsTheSectionFourTable) {
   const Output r = RunCli("eval " + Kitti().string() + " --fusion --oracle --frames 8");
-  ASSERT_EQ(r.exit_code, 0) << r.text;
+  ASSERT_EQ(r.exit_code, 0) << r.out;
   // Frame 000008: six counted cars, all six correct with the seeded K-means.
-  EXPECT_NE(r.text.find("oracle   seeded-kmeans  all            6     0       0       6       6"
-                        "    1.000"),
+  EXPECT_NE(r.out.find("oracle   seeded-kmeans  all            6     0       0       6       6"
+                       "    1.000"),
             std::string::npos)
-      << r.text;
-  EXPECT_NE(r.text.find("euclidean"), std::string::npos);
-  EXPECT_NE(r.text.find("kmeans++"), std::string::npos);
+      << r.out;
+  EXPECT_NE(r.out.find("euclidean"), std::string::npos);
+  EXPECT_NE(r.out.find("kmeans++"), std::string::npos);
 }
 
 }  // namespace

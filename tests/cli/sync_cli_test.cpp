@@ -36,10 +36,10 @@ TEST_F(SyncCli, DroppedAndLateCameraFramesAreReportedNotPaired) {
   const auto r =
       RunLidarclust("sync " + (dir_ / "lidar.txt").string() + " " + (dir_ / "camera.txt").string() +
                     " --offset-ms 2 --max-dt-ms 20 -o " + csv.string());
-  ASSERT_EQ(r.exit_code, 0) << r.text;
-  EXPECT_NE(r.text.find("5 LiDAR frames, 4 camera frames: 3 matched, 2 unmatched"),
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("5 LiDAR frames, 4 camera frames: 3 matched, 2 unmatched"),
             std::string::npos)
-      << r.text;
+      << r.out;
   // Frame 2 (0.2 s): nearest camera 0.104 s (-96 ms) is too far. Frame 3 (0.3 s): nearest
   // 0.352 s (+52 ms) too far as well.
   EXPECT_EQ(io::ReadWholeFile(csv),
@@ -55,12 +55,12 @@ TEST_F(SyncCli, RealKitti360ClocksPairEveryFrame) {
   const fs::path t = testing::SharedDataDir() / "other/kitti360_timestamps";
   const auto r = RunLidarclust("sync " + (t / "velodyne_points/timestamps.txt").string() + " " +
                                (t / "image_00/timestamps.txt").string());
-  ASSERT_EQ(r.exit_code, 0) << r.text;
+  ASSERT_EQ(r.exit_code, 0) << r.out;
   // As tests/fixtures/calib/kitti360_time_matching.json records (numpy oracle).
-  EXPECT_NE(r.text.find("1031 LiDAR frames, 1031 camera frames: 1031 matched, 0 unmatched"),
+  EXPECT_NE(r.out.find("1031 LiDAR frames, 1031 camera frames: 1031 matched, 0 unmatched"),
             std::string::npos)
-      << r.text;
-  EXPECT_NE(r.text.find("min -1.209  median -0.780  max 3.358"), std::string::npos) << r.text;
+      << r.out;
+  EXPECT_NE(r.out.find("min -1.209  median -0.780  max 3.358"), std::string::npos) << r.out;
 }
 
 TEST_F(SyncCli, UnsortedTimestampsAreAnErrorNamingTheLineAndWriteNothing) {
@@ -70,12 +70,12 @@ TEST_F(SyncCli, UnsortedTimestampsAreAnErrorNamingTheLineAndWriteNothing) {
   const auto r = RunLidarclust("sync " + (dir_ / "lidar.txt").string() + " " +
                                (dir_ / "camera.txt").string() + " -o " + csv.string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.text.find("camera.txt:3"), std::string::npos) << r.text;
+  EXPECT_NE(r.out.find("camera.txt:3"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(csv));
   const auto bad = RunLidarclust("sync " + (dir_ / "lidar.txt").string() + " " +
                                  (dir_ / "lidar.txt").string() + " --max-dt-ms -1");
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_NE(bad.text.find("max_abs_dt_ns"), std::string::npos) << bad.text;
+  EXPECT_NE(bad.out.find("max_abs_dt_ns"), std::string::npos) << bad.out;
 }
 
 }  // namespace
