@@ -12,6 +12,7 @@
 #include "lidarclust/core/kmeans.hpp"
 #include "lidarclust/core/oriented_box.hpp"
 #include "lidarclust/core/plane_fit.hpp"
+#include "lidarclust/pipeline/ground_step.hpp"
 #include "lidarclust/pipeline/stage_clock.hpp"
 
 namespace lidarclust::fusion {
@@ -24,24 +25,6 @@ constexpr std::array<std::pair<FusionMethod, std::string_view>, 5> kMethodNames{
     {FusionMethod::kKMeansRandom, "kmeans-random"},
     {FusionMethod::kKMeansPlusPlus, "kmeans++"},
 }};
-
-GroundSegmentation SegmentGround(const PointCloud& cloud, const Indices& subset,
-                                 const FusionParams& params) {
-  switch (params.ground) {
-    case GroundMethod::kRansac:
-    case GroundMethod::kMsac: {
-      PlaneFitParams plane = params.plane;
-      plane.cost = params.ground == GroundMethod::kRansac ? PlaneCost::kRansac : PlaneCost::kMsac;
-      return GroundFromPlane(FitGroundPlane(cloud, subset, plane), subset);
-    }
-    case GroundMethod::kRegionwise:
-      return SegmentGroundRegionwise(cloud, subset, params.regionwise);
-    case GroundMethod::kNone:
-    case GroundMethod::kRangeImage:
-      break;
-  }
-  return GroundSegmentation{{}, subset};
-}
 
 /// A baseline's own clusters over the frustum points (ids >= 0, or kUnassigned).
 Labels BaselineClusters(const PointCloud& cloud, const Frustums& f, std::size_t k,
@@ -127,7 +110,9 @@ FrustumScene PrepareFrustums(const PointCloud& cloud, const std::vector<Detectio
   StageClock clock(&scene.stages);
   const Indices roi = CropToRoi(cloud, AllIndices(cloud.size()), params.roi);
   clock.Lap("roi", roi.size());
-  GroundSegmentation ground = SegmentGround(cloud, roi, params);
+  GroundSegmentation ground =
+      SegmentGround(cloud, roi, params.ground, GroundModels{params.plane, params.regionwise, {}})
+          .segmentation;
   scene.ground = std::move(ground.ground);
   clock.Lap("ground", ground.non_ground.size());
   std::vector<Eigen::Vector4f> boxes;

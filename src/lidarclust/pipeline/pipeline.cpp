@@ -11,6 +11,7 @@
 #include "lidarclust/core/kmeans.hpp"
 #include "lidarclust/core/range_image_clustering.hpp"
 #include "lidarclust/core/standardize.hpp"
+#include "lidarclust/pipeline/ground_step.hpp"
 #include "lidarclust/pipeline/stage_clock.hpp"
 
 namespace lidarclust {
@@ -18,29 +19,12 @@ namespace {
 
 GroundSegmentation SegmentGround(const PointCloud& cloud, const Indices& subset,
                                  const PipelineConfig& config, PipelineResult& result) {
-  switch (config.ground) {
-    case GroundMethod::kNone:
-      return GroundSegmentation{{}, subset};
-    case GroundMethod::kRansac:
-    case GroundMethod::kMsac: {
-      PlaneFitParams params = config.plane;
-      params.cost = config.ground == GroundMethod::kRansac ? PlaneCost::kRansac : PlaneCost::kMsac;
-      PlaneFitResult fit = FitGroundPlane(cloud, subset, params);
-      GroundSegmentation ground = GroundFromPlane(fit, subset);
-      result.plane = std::move(fit);
-      return ground;
-    }
-    case GroundMethod::kRegionwise: {
-      RegionGroundSummary summary;
-      GroundSegmentation ground =
-          SegmentGroundRegionwise(cloud, subset, config.regionwise, &summary);
-      result.regionwise = summary;
-      return ground;
-    }
-    case GroundMethod::kRangeImage:
-      return SegmentGroundRangeImage(cloud, subset, config.range_image_ground);
-  }
-  return GroundSegmentation{{}, subset};
+  GroundStep step =
+      SegmentGround(cloud, subset, config.ground,
+                    GroundModels{config.plane, config.regionwise, config.range_image_ground});
+  result.plane = std::move(step.plane);
+  result.regionwise = step.regionwise;
+  return std::move(step.segmentation);
 }
 
 /// Moves the non-ground points at or below `min_z_m` to the ground (the study's height crop).
