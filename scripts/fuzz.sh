@@ -4,7 +4,7 @@
 #                                               long (default 60); fails on any finding
 #   scripts/fuzz.sh campaign [RUNS]             the long campaign: per target RUNS executions
 #                                               (default 10000000) or one hour, whichever comes
-#                                               first; figures to build/fuzz/campaign/table.md
+#                                               first; figures to build/fuzz/campaign/table-<time>-<pid>.md
 #   scripts/fuzz.sh build                       only configure and build
 # Environment: FUZZ_TARGETS="pcd ply" restricts the targets; FUZZ_MAX_TIME (campaign, seconds,
 # default 3600). One fuzzer at a time in one process (no -jobs/-fork): the machine is shared.
@@ -91,7 +91,9 @@ case $mode in
     build_fuzzers
     out="$build/campaign"
     mkdir -p "$out"
-    table="$out/table.md"
+    # One table per invocation, so that campaigns on different targets can run side by side
+    # (each target's log and corpus are its own).
+    table="$out/table-$(date -u +%Y%m%dT%H%M%SZ)-$$.md"
     {
       echo "| target | executions | exec/s | cov | ft | corpus (files) | findings |"
       echo "|---|---:|---:|---:|---:|---:|---|"
