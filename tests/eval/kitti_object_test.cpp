@@ -94,6 +94,19 @@ TEST(KittiObjectCalib, MalformedLinesNameFileAndLine) {
       {"nocolon", replace(kCalib, "P3:", "P3"), ":4: expected 'KEY: values'"},
       {"missing", replace(kCalib, "Tr_imu_to_velo: 1 0 0 0 0 1 0 0 0 0 1 0\n", ""),
        ": missing calibration key 'Tr_imu_to_velo'"},
+      {"rect", replace(kCalib, "R0_rect: 1 0 0 0 1 0 0 0 1", "R0_rect: 2 0 0 0 1 0 0 0 1"),
+       ":5: R0_rect is not a rotation (R^T R differs from I by 3)"},
+      {"mirror", replace(kCalib, "R0_rect: 1 0 0 0 1 0 0 0 1", "R0_rect: -1 0 0 0 1 0 0 0 1"),
+       ":5: R0_rect is not a rotation (R^T R differs from I by 0)"},
+      {"velo", replace(kCalib, "Tr_velo_to_cam: 0 -1 0", "Tr_velo_to_cam: 0 -1 74445"),
+       ":6: Tr_velo_to_cam's left 3 x 3 block is not a rotation (R^T R differs from I by "
+       "5.54e+09)"},
+      // Found by the fuzzer: finite values whose product overflows to infinity.
+      {"huge",
+       replace(replace(kCalib, "R0_rect: 1 0 0 0 1 0 0 0 1",
+                       "R0_rect: 0.70710678 0.70710678 0 -0.70710678 0.70710678 0 0 0 1"),
+               "0 -1 0 0.1 0 0 -1 0.2", "0 -1 0 1.7e308 0 0 -1 1.7e308"),
+       ":6: Tr_velo_to_cam's translation is too large (R0_rect * Tr_velo_to_cam is not finite)"},
   };
   for (const Case& c : cases) {
     const fs::path path = TempFile("bad_calib_" + c.name + ".txt", c.text);

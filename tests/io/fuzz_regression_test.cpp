@@ -117,5 +117,15 @@ TEST(FuzzRegression, KittiLabelCampaignTimeoutInputFailsClearly) {
             path.string() + ":57: 6 fields, expected 15 (16 with a score)");
 }
 
+// Fuzz check (the campaign, kitti_object_calib at 1.46 million runs): finite values (an
+// R0_rect entry of 991283985, a translation of 1.1e308) whose product R0_rect * Tr_velo_to_cam
+// overflowed to infinity, silently: every projection would have been infinite. Both matrices
+// must now be rotations and the transform finite.
+TEST(FuzzRegression, KittiObjectCalibWithAnOverflowingTransformIsRefused) {
+  const auto path = Finding("kitti_object_calib_overflowing_transform.txt");
+  EXPECT_EQ(RuntimeErrorOf([&] { (void)ReadKittiObjectCalib(path); }),
+            path.string() + ":5: R0_rect is not a rotation (R^T R differs from I by 9.83e+17)");
+}
+
 }  // namespace
 }  // namespace lidarclust::io

@@ -1,5 +1,6 @@
 #include "lidarclust/io/kitti_object.hpp"
 
+#include <Eigen/LU>
 #include <fmt/core.h>
 
 #include "lidarclust/io/atomic_file.hpp"
@@ -122,6 +123,23 @@ KittiObjectCalib ParseKittiObjectCalib(std::string_view text, const std::filesys
       throw std::runtime_error(fmt::format("{}: missing calibration key '{}' ({} lines read)",
                                            path.string(), name, line_no));
     }
+  }
+  // The two matrices the velodyne -> camera transform is made of must be rotations (KITTI's
+  // carry 7 significant digits: orthonormal to about 1e-7), or every projection is wrong
+  // (or, for huge finite values, infinite).
+  const auto check_rotation = [&](std::string_view name, const Eigen::Matrix3d& R) {
+    const double error = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    if (!(error <= 1e-5) || R.determinant() < 0.0) {
+      Fail(path, seen_at_line.at(name),
+           fmt::format("{}{} is not a rotation (R^T R differs from I by {:.3g})", name,
+                       name == "R0_rect" ? "" : "'s left 3 x 3 block", error));
+    }
+  };
+  check_rotation("R0_rect", calib.R0_rect);
+  check_rotation("Tr_velo_to_cam", calib.Tr_velo_to_cam.leftCols<3>());
+  if (!calib.T_cam_velo().allFinite()) {
+    Fail(path, seen_at_line.at("Tr_velo_to_cam"),
+         "Tr_velo_to_cam's translation is too large (R0_rect * Tr_velo_to_cam is not finite)");
   }
   return calib;
 }
