@@ -1,6 +1,7 @@
 #include "lidarclust/core/ground_remnants.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -50,6 +51,12 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     const Point3f& p = cloud.points[i];
     return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
   };
+  // The finite ground points, collected once for the passes below.
+  Indices ground;
+  for (std::uint32_t i = 0; i < labels.size(); ++i) {
+    if (labels[i] == kGround && finite(i)) ground.push_back(i);
+  }
+  if (ground.empty()) return;
   // The highest ground point per square of side map_side (> radius): a clustered point can be
   // closer than the radius to a ground point only when it lies less than the radius above the
   // highest ground point of the 3 x 3 squares around its own. Only those few (tyres, sills, low
@@ -58,45 +65,64 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   double low[2] = {std::numeric_limits<double>::infinity(),
                    std::numeric_limits<double>::infinity()};
   double high[2] = {-low[0], -low[1]};
-  for (std::uint32_t i = 0; i < labels.size(); ++i) {
-    if (labels[i] != kGround || !finite(i)) continue;
+  for (const std::uint32_t i : ground) {
     for (int a = 0; a < 2; ++a) {
       low[a] = std::min(low[a], static_cast<double>(cloud.points[i][a]));
       high[a] = std::max(high[a], static_cast<double>(cloud.points[i][a]));
     }
   }
-  if (!(low[0] <= high[0])) return;  // no finite ground point
   const double inverse_map_side = 1.0 / map_side;
   const double squares_x = std::floor((high[0] - low[0]) / map_side) + 1.0;
   const double squares_y = std::floor((high[1] - low[1]) / map_side) + 1.0;
-  const bool mapped = squares_x * squares_y <= static_cast<double>(kMaxCoarseCells);
+  // The map has a border of one square, so that the 3 x 3 maximum below is defined for every
+  // square within one of the ground's.
+  const bool mapped = (squares_x + 2.0) * (squares_y + 2.0) <= static_cast<double>(kMaxCoarseCells);
   const auto mx = static_cast<std::int64_t>(mapped ? squares_x : 0.0);
   const auto my = static_cast<std::int64_t>(mapped ? squares_y : 0.0);
-  std::vector<float> top(static_cast<std::size_t>(mx * my),
-                         -std::numeric_limits<float>::infinity());
+  const std::int64_t stride = my + 2;
+  const auto map_index = [&](std::int64_t sx, std::int64_t sy) {
+    return static_cast<std::size_t>((sx + 1) * stride + sy + 1);
+  };
   const auto square = [&](const Point3f& p, int a) {
     return FloorToInt((static_cast<double>(p[a]) - low[a]) * inverse_map_side);
   };
+  // top3: the highest ground point of the 3 x 3 squares around each square of the bordered map
+  // (the maximum of the per-square tops, taken along y, then along x).
+  std::vector<float> top3;
   if (mapped) {
-    for (std::uint32_t i = 0; i < labels.size(); ++i) {
-      if (labels[i] != kGround || !finite(i)) continue;
+    const std::size_t cells = static_cast<std::size_t>((mx + 2) * stride);
+    std::vector<float> top(cells, -std::numeric_limits<float>::infinity());
+    for (const std::uint32_t i : ground) {
       const Point3f& p = cloud.points[i];
-      float& t = top[static_cast<std::size_t>(square(p, 0) * my + square(p, 1))];
+      float& t = top[map_index(square(p, 0), square(p, 1))];
       t = std::max(t, p.z());
+    }
+    std::vector<float> along_y(cells, -std::numeric_limits<float>::infinity());
+    for (std::int64_t x = -1; x <= mx; ++x) {
+      for (std::int64_t y = -1; y <= my; ++y) {
+        float m = top[map_index(x, y)];
+        if (y > -1) m = std::max(m, top[map_index(x, y - 1)]);
+        if (y < my) m = std::max(m, top[map_index(x, y + 1)]);
+        along_y[map_index(x, y)] = m;
+      }
+    }
+    top3.assign(cells, -std::numeric_limits<float>::infinity());
+    for (std::int64_t x = -1; x <= mx; ++x) {
+      for (std::int64_t y = -1; y <= my; ++y) {
+        float m = along_y[map_index(x, y)];
+        if (x > -1) m = std::max(m, along_y[map_index(x - 1, y)]);
+        if (x < mx) m = std::max(m, along_y[map_index(x + 1, y)]);
+        top3[map_index(x, y)] = m;
+      }
     }
   }
   const auto low_enough = [&](const Point3f& q) {
     if (!mapped) return true;
     const std::int64_t sx = square(q, 0);
     const std::int64_t sy = square(q, 1);
-    float highest = -std::numeric_limits<float>::infinity();
-    for (std::int64_t x = std::max<std::int64_t>(sx - 1, 0); x <= std::min(sx + 1, mx - 1); ++x) {
-      for (std::int64_t y = std::max<std::int64_t>(sy - 1, 0); y <= std::min(sy + 1, my - 1); ++y) {
-        highest = std::max(highest, top[static_cast<std::size_t>(x * my + y)]);
-      }
-    }
+    if (sx < -1 || sy < -1 || sx > mx || sy > my) return false;  // no ground square within one
     // The slack covers the float rounding of the distance test below.
-    return q.z() < highest + params.radius_m + kHeightSlackM;
+    return q.z() < top3[map_index(sx, sy)] + params.radius_m + kHeightSlackM;
   };
   Indices clustered;
   for (std::uint32_t i = 0; i < labels.size(); ++i) {
@@ -139,58 +165,95 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     }
     return false;
   };
-  // One bit per column (when the grid is small enough), so that empty columns need no search.
+  // One bit per column (when the grid is small enough), so that empty columns need no search;
+  // a column's id is the number of set bits before its own (ids and bits both follow (x, y)
+  // order), counted per word ahead of time.
   const bool fine = nx * ny <= kMaxFineColumns;
-  std::vector<std::uint64_t> column_bits(fine ? static_cast<std::size_t>((nx * ny >> 6) + 1) : 0,
-                                         0);
+  const std::size_t words = fine ? static_cast<std::size_t>((nx * ny >> 6) + 1) : 0;
+  std::vector<std::uint64_t> column_bits(words, 0);
+  std::vector<std::uint32_t> bits_before(words, 0);
   if (fine) {
     for (std::uint32_t k = 0; k < grid.ColumnCount(); ++k) {
       const detail::CellCoord c = grid.ColumnCoord(k);
       const auto bit = static_cast<std::uint64_t>(c.x * ny + c.y);
       column_bits[bit >> 6] |= std::uint64_t{1} << (bit & 63U);
     }
+    std::uint32_t count = 0;
+    for (std::size_t w = 0; w < words; ++w) {
+      bits_before[w] = count;
+      count += static_cast<std::uint32_t>(std::popcount(column_bits[w]));
+    }
   }
   const auto column = [&](std::int64_t cx, std::int64_t cy) {
     if (cx < 0 || cy < 0 || cx >= nx || cy >= ny) return detail::CellGrid::kNoColumn;
     if (fine) {
       const auto bit = static_cast<std::uint64_t>(cx * ny + cy);
-      if ((column_bits[bit >> 6] >> (bit & 63U) & 1U) == 0) return detail::CellGrid::kNoColumn;
+      const std::uint64_t word = column_bits[bit >> 6];
+      if ((word >> (bit & 63U) & 1U) == 0) return detail::CellGrid::kNoColumn;
+      const std::uint64_t below = word & ((std::uint64_t{1} << (bit & 63U)) - 1U);
+      return bits_before[bit >> 6] + static_cast<std::uint32_t>(std::popcount(below));
     }
     return grid.FindColumn(cx, cy);
   };
   const float radius_sq = params.radius_m * params.radius_m;
   const double inverse_side = 1.0 / side;
+  // A cell is skipped when a lower bound on its distance, shrunk by these margins, is still
+  // above the best squared distance so far: every point in it would then be strictly farther
+  // in float arithmetic (relative error about 3e-7), so the result (nearest, ties to the
+  // smaller index) is the same as searching it. The absolute margin covers the rounding of the
+  // cell coordinates.
+  const double gap_margin_m = 1e-4 * side;
+  constexpr double kBoundShrink = 1.0 - 1e-5;
+  constexpr double kMinBoundSq = 1e-12;
   std::vector<std::pair<std::uint32_t, std::int32_t>> attached;  // (ground point, cluster)
-  for (std::uint32_t i = 0; i < labels.size(); ++i) {
-    if (labels[i] != kGround) continue;
+  for (const std::uint32_t i : ground) {
     const Point3f& p = cloud.points[i];
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) continue;
-    const auto cell = [&](int a) {
-      return FloorToInt((static_cast<double>(p[a]) - grid.origin_m[a]) * inverse_side);
-    };
-    const std::int64_t cx = cell(0);
-    const std::int64_t cy = cell(1);
-    const std::int64_t cz = cell(2);
+    double offset[3];
+    std::int64_t cell[3];
+    for (int a = 0; a < 3; ++a) {
+      offset[a] = (static_cast<double>(p[a]) - grid.origin_m[a]) * inverse_side;
+      cell[a] = FloorToInt(offset[a]);
+    }
+    const std::int64_t cx = cell[0];
+    const std::int64_t cy = cell[1];
+    const std::int64_t cz = cell[2];
     if (cz < -1 || cz > grid.extent[2] || !near_occupied(cx, cy)) continue;
+    // gap_sq[a][d + 1]: the squared distance along axis a to the neighbour cells at offset d.
+    double gap_sq[3][3];
+    for (int a = 0; a < 3; ++a) {
+      const double below = (offset[a] - static_cast<double>(cell[a])) * side - gap_margin_m;
+      const double above = (static_cast<double>(cell[a] + 1) - offset[a]) * side - gap_margin_m;
+      gap_sq[a][0] = below > 0.0 ? below * below : 0.0;
+      gap_sq[a][1] = 0.0;
+      gap_sq[a][2] = above > 0.0 ? above * above : 0.0;
+    }
     float best_sq = std::numeric_limits<float>::infinity();
     std::uint32_t best = std::numeric_limits<std::uint32_t>::max();
-    for (std::int64_t dx = -1; dx <= 1; ++dx) {
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        const std::uint32_t k = column(cx + dx, cy + dy);
-        if (k == detail::CellGrid::kNoColumn) continue;
-        for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
-          if (grid.cell_z[c] < cz - 1) continue;
-          if (grid.cell_z[c] > cz + 1) break;
-          for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
-            const float ex = grid.x[j] - p.x();
-            const float ey = grid.y[j] - p.y();
-            const float ez = grid.z[j] - p.z();
-            const float d_sq = ex * ex + ey * ey + ez * ez;
-            const std::uint32_t q = grid.cloud_index[j];
-            if (d_sq < radius_sq && (d_sq < best_sq || (d_sq == best_sq && q < best))) {
-              best_sq = d_sq;
-              best = q;
-            }
+    const auto far = [&](double bound_sq) {
+      return bound_sq > kMinBoundSq &&
+             bound_sq * kBoundShrink > static_cast<double>(std::min(best_sq, radius_sq));
+    };
+    // The own column first, so that a near point found there lets the others be skipped.
+    static constexpr std::int64_t kOrder[9][2] = {{0, 0}, {-1, -1}, {-1, 0}, {-1, 1}, {0, -1},
+                                                  {0, 1}, {1, -1},  {1, 0},  {1, 1}};
+    for (const auto& d : kOrder) {
+      const double gap_xy = gap_sq[0][d[0] + 1] + gap_sq[1][d[1] + 1];
+      if (far(gap_xy)) continue;
+      const std::uint32_t k = column(cx + d[0], cy + d[1]);
+      if (k == detail::CellGrid::kNoColumn) continue;
+      for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
+        if (grid.cell_z[c] < cz - 1) continue;
+        if (grid.cell_z[c] > cz + 1) break;
+        if (far(gap_xy + gap_sq[2][grid.cell_z[c] - cz + 1])) continue;
+        for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
+          const float ex = grid.x[j] - p.x();
+          const float ey = grid.y[j] - p.y();
+          const float ez = grid.z[j] - p.z();
+          const float d_sq = ex * ex + ey * ey + ez * ez;
+          const std::uint32_t q = grid.cloud_index[j];
+          if (d_sq < radius_sq && (d_sq < best_sq || (d_sq == best_sq && q < best))) {
+            best_sq = d_sq;
+            best = q;
           }
         }
       }
