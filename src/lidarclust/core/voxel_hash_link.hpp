@@ -112,7 +112,11 @@ void LinkNeighbourCells(const CellGrid& grid, const Linker& linker, ConcurrentUn
                 touching ? 1 : static_cast<std::int64_t>(std::floor(column_reach / side)) + 1;
             const CellCoord here = grid.ColumnCoord(k);
             columns.clear();
+            // In the second round, a column whose cells all had one root then is skipped for
+            // every neighbour column in that same set (the per-cell check below, hoisted).
+            const std::uint32_t common_k = touching ? kNone : column_root[k];
             for (const NearColumn& n : sweep.Near(k, reach_cells)) {
+              if (common_k != kNone && column_root[n.column] == common_k) continue;
               const double gap_xy = gap(n.dx) + gap(n.dy);
               if (gap_xy * side * side >= column_reach * column_reach) continue;
               columns.push_back({n.column, grid.column_begin[n.column], n.dx, n.dy, gap_xy});
