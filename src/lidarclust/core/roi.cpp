@@ -45,6 +45,19 @@ Indices CropToRoi(const PointCloud& cloud, const Indices& subset, const RoiParam
 
   Indices kept;
   kept.reserve(subset.size());
+  // The default region (an unbounded box and range band) keeps exactly the finite points above
+  // min_z: for those every box and range test holds (a squared range of floats is finite in
+  // double), and a NaN or infinite coordinate fails one. x - x is 0 only for a finite x.
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  if (lo == Point3f::Constant(-kInf) && hi == Point3f::Constant(kInf) &&
+      params.min_range_m == 0.0F && params.max_range_m == kInf) {
+    for (const auto index : subset) {
+      const Point3f& p = cloud.points[index];
+      const float finite = (p.x() - p.x()) + (p.y() - p.y()) + (p.z() - p.z());
+      if (finite == 0.0F && p.z() > min_z) kept.push_back(index);
+    }
+    return kept;
+  }
   for (const auto index : subset) {
     const Point3f& p = cloud.points[index];
     const double x = p.x();
