@@ -31,6 +31,34 @@ constexpr float kHeightSlackM = 1e-3F;
 // up).
 constexpr std::int64_t kMaxCoarseCells = std::int64_t{1} << 24;
 
+// The maximum over the 3 x 3 squares around each square of a rows x stride map (clipped to
+// it), taken along y, then along x (a maximum is exact in any order).
+template <class T>
+std::vector<T> Dilate3x3(const std::vector<T>& map, std::int64_t rows, std::int64_t stride) {
+  const auto at = [stride](std::int64_t x, std::int64_t y) {
+    return static_cast<std::size_t>(x * stride + y);
+  };
+  std::vector<T> along_y(map.size());
+  for (std::int64_t x = 0; x < rows; ++x) {
+    for (std::int64_t y = 0; y < stride; ++y) {
+      T m = map[at(x, y)];
+      if (y > 0) m = std::max(m, map[at(x, y - 1)]);
+      if (y + 1 < stride) m = std::max(m, map[at(x, y + 1)]);
+      along_y[at(x, y)] = m;
+    }
+  }
+  std::vector<T> out(map.size());
+  for (std::int64_t x = 0; x < rows; ++x) {
+    for (std::int64_t y = 0; y < stride; ++y) {
+      T m = along_y[at(x, y)];
+      if (x > 0) m = std::max(m, along_y[at(x - 1, y)]);
+      if (x + 1 < rows) m = std::max(m, along_y[at(x + 1, y)]);
+      out[at(x, y)] = m;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 void GroundRemnantParams::Validate() const {
@@ -86,43 +114,33 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   const auto square = [&](const Point3f& p, int a) {
     return FloorToInt((static_cast<double>(p[a]) - low[a]) * inverse_map_side);
   };
-  // top3: the highest ground point of the 3 x 3 squares around each square of the bordered map
-  // (the maximum of the per-square tops, taken along y, then along x).
+  // top3: the highest ground point of the 3 x 3 squares around each square of the bordered map.
+  // Each ground point's square is kept for the search below.
   std::vector<float> top3;
+  std::vector<std::uint32_t> ground_square(mapped ? ground.size() : 0);
+  const std::int64_t rows = mx + 2;
   if (mapped) {
-    const std::size_t cells = static_cast<std::size_t>((mx + 2) * stride);
-    std::vector<float> top(cells, -std::numeric_limits<float>::infinity());
-    for (const std::uint32_t i : ground) {
-      const Point3f& p = cloud.points[i];
-      float& t = top[map_index(square(p, 0), square(p, 1))];
-      t = std::max(t, p.z());
+    std::vector<float> top(static_cast<std::size_t>(rows * stride),
+                           -std::numeric_limits<float>::infinity());
+    for (std::size_t g = 0; g < ground.size(); ++g) {
+      const Point3f& p = cloud.points[ground[g]];
+      const std::size_t s = map_index(square(p, 0), square(p, 1));
+      ground_square[g] = static_cast<std::uint32_t>(s);
+      top[s] = std::max(top[s], p.z());
     }
-    std::vector<float> along_y(cells, -std::numeric_limits<float>::infinity());
-    for (std::int64_t x = -1; x <= mx; ++x) {
-      for (std::int64_t y = -1; y <= my; ++y) {
-        float m = top[map_index(x, y)];
-        if (y > -1) m = std::max(m, top[map_index(x, y - 1)]);
-        if (y < my) m = std::max(m, top[map_index(x, y + 1)]);
-        along_y[map_index(x, y)] = m;
-      }
-    }
-    top3.assign(cells, -std::numeric_limits<float>::infinity());
-    for (std::int64_t x = -1; x <= mx; ++x) {
-      for (std::int64_t y = -1; y <= my; ++y) {
-        float m = along_y[map_index(x, y)];
-        if (x > -1) m = std::max(m, along_y[map_index(x - 1, y)]);
-        if (x < mx) m = std::max(m, along_y[map_index(x + 1, y)]);
-        top3[map_index(x, y)] = m;
-      }
-    }
+    top3 = Dilate3x3(top, rows, stride);
   }
+  // Squares holding a clustered point low enough to be searched.
+  std::vector<std::uint8_t> has_clustered(mapped ? static_cast<std::size_t>(rows * stride) : 0, 0);
   const auto low_enough = [&](const Point3f& q) {
     if (!mapped) return true;
     const std::int64_t sx = square(q, 0);
     const std::int64_t sy = square(q, 1);
     if (sx < -1 || sy < -1 || sx > mx || sy > my) return false;  // no ground square within one
     // The slack covers the float rounding of the distance test below.
-    return q.z() < top3[map_index(sx, sy)] + params.radius_m + kHeightSlackM;
+    if (!(q.z() < top3[map_index(sx, sy)] + params.radius_m + kHeightSlackM)) return false;
+    has_clustered[map_index(sx, sy)] = 1;
+    return true;
   };
   Indices clustered;
   for (std::uint32_t i = 0; i < labels.size(); ++i) {
@@ -205,8 +223,13 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   const double gap_margin_m = 1e-4 * side;
   constexpr double kBoundShrink = 1.0 - 1e-5;
   constexpr double kMinBoundSq = 1e-12;
+  // A ground point closer than the radius to a clustered point lies within one square of it.
+  const std::vector<std::uint8_t> near_clustered =
+      mapped ? Dilate3x3(has_clustered, rows, stride) : std::vector<std::uint8_t>{};
   std::vector<std::pair<std::uint32_t, std::int32_t>> attached;  // (ground point, cluster)
-  for (const std::uint32_t i : ground) {
+  for (std::size_t g = 0; g < ground.size(); ++g) {
+    if (mapped && near_clustered[ground_square[g]] == 0) continue;
+    const std::uint32_t i = ground[g];
     const Point3f& p = cloud.points[i];
     double offset[3];
     std::int64_t cell[3];
