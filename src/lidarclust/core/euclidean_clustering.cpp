@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -189,7 +190,9 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
                        const EuclideanParams& params) {
   ConcurrentUnionFind points(cloud.size());
   LinkGrowing(cloud, subset, params, points);
-  std::vector<std::size_t> set_size(cloud.size(), 0);
+  // Sets join only subset points, so every set of finite points has its root (its smallest
+  // element) in the subset: the roots are found and numbered from the subset alone.
+  std::vector<std::uint32_t> set_size(cloud.size(), 0);
   std::vector<std::uint32_t> first_index(cloud.size(), std::numeric_limits<std::uint32_t>::max());
   for (const std::uint32_t i : subset) {
     const Point3f& p = cloud.points[i];
@@ -198,14 +201,24 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
     ++set_size[root];
     first_index[root] = std::min(first_index[root], i);
   }
-  const std::vector<std::int32_t> id =
-      detail::NumberSets(points, first_index, [&](std::uint32_t root) {
-        return set_size[root] > 0 && set_size[root] >= params.min_points &&
-               set_size[root] <= params.max_points;
-      });
+  // Kept sets numbered 0..K-1 in increasing order of their smallest cloud index.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> order;  // (first index, root)
+  for (const std::uint32_t i : subset) {
+    if (set_size[i] > 0 && set_size[i] >= params.min_points && set_size[i] <= params.max_points &&
+        points.Find(i) == i) {
+      order.emplace_back(first_index[i], i);
+    }
+  }
+  std::sort(order.begin(), order.end());
+  order.erase(std::unique(order.begin(), order.end()), order.end());  // a repeated subset index
+  std::vector<std::int32_t> root_id(cloud.size(), kUnassigned);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    root_id[order[k].second] = static_cast<std::int32_t>(k);
+  }
   Labels labels(cloud.size(), kUnassigned);
   for (const std::uint32_t i : subset) {
-    if (set_size[points.Find(i)] > 0) labels[i] = id[i];
+    const std::uint32_t root = points.Find(i);
+    if (set_size[root] > 0) labels[i] = root_id[root];
   }
   return labels;
 }
