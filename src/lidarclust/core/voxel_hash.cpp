@@ -6,8 +6,11 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <new>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -26,6 +29,30 @@ constexpr std::size_t kLargeSort = std::size_t{1} << 20;
 // Cells along one axis at most: keeps the rounding of a cell coordinate in double arithmetic
 // below 4e-7 of a cell, well inside the callers' slack (1e-6 of a cell or more).
 constexpr double kMaxAxisCells = 1073741824.0;  // 2^30
+
+// An allocator whose value-initialisation leaves the element uninitialised: the sort buffers
+// below are written in full before they are read, and zero-filling them first is a pass over
+// megabytes for nothing.
+template <class T>
+struct NoInitAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = NoInitAllocator<U>;
+  };
+  NoInitAllocator() = default;
+  template <class U>
+  explicit NoInitAllocator(const NoInitAllocator<U>& /*other*/) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+// Radix sort words (cell keys, or keys and values packed), never zero-filled.
+using Words = std::vector<std::uint64_t, NoInitAllocator<std::uint64_t>>;
 
 struct FiniteSubset {
   Indices index;  // cloud indices of the finite subset points, in subset order
@@ -68,7 +95,7 @@ FiniteSubset CollectFinite(const PointCloud& cloud, const Indices& subset) {
 // along when it is not null. Each pass counts digits per fixed chunk in parallel, takes the
 // offsets digit by digit and chunk by chunk, then scatters each chunk in parallel: the same
 // order as a serial pass, whatever the thread count.
-void RadixPasses(std::vector<std::uint64_t>& words, Indices* payload, int low_bit, int bits) {
+void RadixPasses(Words& words, Indices* payload, int low_bit, int bits) {
   const std::size_t n = words.size();
   const int max_digit_bits = n <= kLargeSort ? kMaxDigitBitsSmall : kMaxDigitBitsLarge;
   const int passes = (bits + max_digit_bits - 1) / max_digit_bits;
@@ -76,7 +103,7 @@ void RadixPasses(std::vector<std::uint64_t>& words, Indices* payload, int low_bi
   const std::size_t buckets = std::size_t{1} << digit_bits;
   const std::uint64_t digit_mask = buckets - 1U;
   const std::size_t chunks = (n + kGrain - 1) / kGrain;
-  std::vector<std::uint64_t> words_tmp(n);
+  Words words_tmp(n);
   Indices payload_tmp(payload != nullptr ? n : 0);
   std::vector<std::size_t> offset(chunks * buckets);  // [chunk][digit]
   for (int pass = 0; pass < passes; ++pass) {
@@ -117,7 +144,7 @@ void RadixPasses(std::vector<std::uint64_t>& words, Indices* payload, int low_bi
 
 // Stable sort of (key, value) pairs on the low `bits` bits of the keys. When a key and a value
 // fit in one 64-bit word they are sorted as one (half the scattered writes of two arrays).
-void RadixSort(std::vector<std::uint64_t>& keys, Indices& values, int bits) {
+void RadixSort(Words& keys, Indices& values, int bits) {
   if (bits == 0 || keys.size() < 2) return;
   const std::uint32_t largest = *std::max_element(values.begin(), values.end());
   const int value_bits = std::max(static_cast<int>(std::bit_width(largest)), 1);
@@ -171,7 +198,7 @@ CellGrid BuildCellGrid(const PointCloud& cloud, const Indices& subset, double ce
   // Cell key of every point (in parallel; each key depends on its point only). The product with
   // the inverse side is monotone in the coordinate and off by far less than the callers' slack.
   const double inverse_side = 1.0 / cell_size_m;
-  std::vector<std::uint64_t> keys(n);
+  Words keys(n);  // every key is written below
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t i = range.begin(); i < range.end(); ++i) {
