@@ -30,9 +30,15 @@ void DropInterior(std::vector<Vec2>& points) {
     if (p.x() > corner[2].x()) corner[2] = p;
     if (p.y() > corner[3].y()) corner[3] = p;
   }
+  // Cross(corner[k], corner[k + 1], p) with the edge's differences taken once (the same
+  // operations in the same order, so the same values).
+  std::array<Vec2, 4> edge;
+  for (int k = 0; k < 4; ++k) edge[k] = corner[(k + 1) % 4] - corner[k];
   auto strictly_inside = [&](const Vec2& p) {
     for (int k = 0; k < 4; ++k) {
-      if (Cross(corner[k], corner[(k + 1) % 4], p) <= 0.0) return false;
+      const double cross =
+          edge[k].x() * (p.y() - corner[k].y()) - edge[k].y() * (p.x() - corner[k].x());
+      if (cross <= 0.0) return false;
     }
     return true;
   };
