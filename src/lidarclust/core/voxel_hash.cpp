@@ -7,7 +7,6 @@
 #include <functional>
 #include <limits>
 #include <memory>
-#include <new>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -30,29 +29,10 @@ constexpr std::size_t kLargeSort = std::size_t{1} << 20;
 // below 4e-7 of a cell, well inside the callers' slack (1e-6 of a cell or more).
 constexpr double kMaxAxisCells = 1073741824.0;  // 2^30
 
-// An allocator whose value-initialisation leaves the element uninitialised: the sort buffers
-// below are written in full before they are read, and zero-filling them first is a pass over
-// megabytes for nothing.
-template <class T>
-struct NoInitAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = NoInitAllocator<U>;
-  };
-  NoInitAllocator() = default;
-  template <class U>
-  explicit NoInitAllocator(const NoInitAllocator<U>& /*other*/) noexcept {}
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
-// Radix sort words (cell keys, or keys and values packed), never zero-filled.
-using Words = std::vector<std::uint64_t, NoInitAllocator<std::uint64_t>>;
+// Radix sort words (cell keys, or keys and values packed). Allocated for overwrite: every word
+// is written before it is read, and zero-filling first would be a pass over megabytes for
+// nothing.
+using Words = std::unique_ptr<std::uint64_t[]>;
 
 struct FiniteSubset {
   Indices index;  // cloud indices of the finite subset points, in subset order
@@ -95,15 +75,14 @@ FiniteSubset CollectFinite(const PointCloud& cloud, const Indices& subset) {
 // along when it is not null. Each pass counts digits per fixed chunk in parallel, takes the
 // offsets digit by digit and chunk by chunk, then scatters each chunk in parallel: the same
 // order as a serial pass, whatever the thread count.
-void RadixPasses(Words& words, Indices* payload, int low_bit, int bits) {
-  const std::size_t n = words.size();
+void RadixPasses(Words& words, std::size_t n, Indices* payload, int low_bit, int bits) {
   const int max_digit_bits = n <= kLargeSort ? kMaxDigitBitsSmall : kMaxDigitBitsLarge;
   const int passes = (bits + max_digit_bits - 1) / max_digit_bits;
   const int digit_bits = (bits + passes - 1) / passes;
   const std::size_t buckets = std::size_t{1} << digit_bits;
   const std::uint64_t digit_mask = buckets - 1U;
   const std::size_t chunks = (n + kGrain - 1) / kGrain;
-  Words words_tmp(n);
+  Words words_tmp = std::make_unique_for_overwrite<std::uint64_t[]>(n);
   Indices payload_tmp(payload != nullptr ? n : 0);
   std::vector<std::size_t> offset(chunks * buckets);  // [chunk][digit]
   for (int pass = 0; pass < passes; ++pass) {
@@ -145,17 +124,18 @@ void RadixPasses(Words& words, Indices* payload, int low_bit, int bits) {
 // Stable sort of (key, value) pairs on the low `bits` bits of the keys. When a key and a value
 // fit in one 64-bit word they are sorted as one (half the scattered writes of two arrays).
 void RadixSort(Words& keys, Indices& values, int bits) {
-  if (bits == 0 || keys.size() < 2) return;
+  const std::size_t n = values.size();
+  if (bits == 0 || n < 2) return;
   const std::uint32_t largest = *std::max_element(values.begin(), values.end());
   const int value_bits = std::max(static_cast<int>(std::bit_width(largest)), 1);
   if (bits + value_bits > 64) {
-    RadixPasses(keys, &values, 0, bits);
+    RadixPasses(keys, n, &values, 0, bits);
     return;
   }
-  for (std::size_t i = 0; i < keys.size(); ++i) keys[i] = (keys[i] << value_bits) | values[i];
-  RadixPasses(keys, nullptr, value_bits, bits);
+  for (std::size_t i = 0; i < n; ++i) keys[i] = (keys[i] << value_bits) | values[i];
+  RadixPasses(keys, n, nullptr, value_bits, bits);
   const std::uint64_t value_mask = (std::uint64_t{1} << value_bits) - 1U;
-  for (std::size_t i = 0; i < keys.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     values[i] = static_cast<std::uint32_t>(keys[i] & value_mask);
     keys[i] >>= value_bits;
   }
@@ -198,7 +178,7 @@ CellGrid BuildCellGrid(const PointCloud& cloud, const Indices& subset, double ce
   // Cell key of every point (in parallel; each key depends on its point only). The product with
   // the inverse side is monotone in the coordinate and off by far less than the callers' slack.
   const double inverse_side = 1.0 / cell_size_m;
-  Words keys(n);  // every key is written below
+  Words keys = std::make_unique_for_overwrite<std::uint64_t[]>(n);  // each written below
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t i = range.begin(); i < range.end(); ++i) {
