@@ -28,12 +28,11 @@
 #include <string>
 #include <vector>
 
-#include <tbb/global_control.h>
-#include <tbb/task_arena.h>
 #include <Eigen/Geometry>
 
 #include "lidarclust/core/dbscan.hpp"
 #include "lidarclust/core/euclidean_clustering.hpp"
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/io/kitti_bin.hpp"
 
 namespace {
@@ -169,12 +168,14 @@ template <class Run>
 void RunClustering(benchmark::State& state, const std::string& name, const Run& run) {
   const PointCloud& cloud = Dataset(name);
   const lidarclust::Indices all = lidarclust::AllIndices(cloud.size());
-  tbb::task_arena arena(static_cast<int>(state.range(0)));
   lidarclust::Labels labels;
-  for (auto _ : state) {
-    labels = arena.execute([&] { return run(cloud, all); });
-    benchmark::DoNotOptimize(labels.data());
-  }
+  // The whole timing loop in one scope of that many threads (one TBB arena, as before).
+  lidarclust::parallel::WithThreads(static_cast<int>(state.range(0)), [&] {
+    for (auto _ : state) {
+      labels = run(cloud, all);
+      benchmark::DoNotOptimize(labels.data());
+    }
+  });
   std::int32_t clusters = 0;
   for (const auto l : labels) clusters = std::max(clusters, l + 1);
   state.counters["points"] = static_cast<double>(cloud.size());
@@ -260,7 +261,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   // Let the 2-thread runs have 2 threads even where TBB sees a smaller default.
-  const tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 2);
+  const lidarclust::parallel::ThreadLimit allow(2);
   int count = static_cast<int>(args.size());
   benchmark::Initialize(&count, args.data());
   RegisterAll();

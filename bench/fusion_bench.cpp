@@ -8,7 +8,6 @@
 // Usage: fusion_bench [--data DIR] [--frames 0-19] [--repeats N] [--threads N]
 //                     [--model yolox_nano.onnx | --model none] [--json OUT]
 #include <fmt/core.h>
-#include <tbb/global_control.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -23,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/eval/dataset.hpp"
 #include "lidarclust/eval/evaluate.hpp"
 #include "lidarclust/fusion/detection_files.hpp"
@@ -96,8 +96,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                            static_cast<std::size_t>(std::max(1, threads)));
+  const lidarclust::parallel::ThreadLimit limit(std::max(1, threads));
   cv::setNumThreads(threads);
   const auto refs =
       eval::SelectFrames(eval::DiscoverDataset(data), eval::ParseFrameSelection(frames));

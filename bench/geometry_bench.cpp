@@ -17,14 +17,12 @@
 #include <filesystem>
 #include <string>
 
-#include <tbb/blocked_range.h>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 #include <nanoflann.hpp>
 
 #include "lidarclust/core/cluster_summary.hpp"
 #include "lidarclust/core/nearest_neighbors.hpp"
 #include "lidarclust/core/outlier_filter.hpp"
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/core/plane_fit.hpp"
 #include "lidarclust/core/radix_sort.hpp"
 #include "lidarclust/core/roi.hpp"
@@ -64,14 +62,11 @@ const Scene& GetScene() {
   return scene;
 }
 
-// Caps TBB at the benchmark's argument (0: no cap).
+// Caps the threads at the benchmark's argument (0: no cap).
 struct ThreadCap {
   explicit ThreadCap(const benchmark::State& state)
-      : control(tbb::global_control::max_allowed_parallelism,
-                state.range(0) > 0 ? static_cast<std::size_t>(state.range(0))
-                                   : tbb::global_control::active_value(
-                                         tbb::global_control::max_allowed_parallelism)) {}
-  tbb::global_control control;
+      : limit(static_cast<int>(std::max<std::int64_t>(state.range(0), 0))) {}
+  lidarclust::parallel::ThreadLimit limit;
 };
 
 void BM_CropToRoi(benchmark::State& state) {
@@ -206,16 +201,15 @@ void BM_NanoflannNearest(benchmark::State& state) {
     const SubsetAdaptor adaptor{s.cloud, subset};
     const NanoflannTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
     std::vector<float> d(subset.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, subset.size(), 1024),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-                        std::array<std::uint32_t, 2> found{};
-                        std::array<float, 2> squared{};
-                        for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                          const Point3f& p = s.cloud.points[subset[i]];
-                          tree.knnSearch(p.data(), 2, found.data(), squared.data());
-                          d[i] = std::sqrt(squared[1]);
-                        }
-                      });
+    lidarclust::parallel::ParallelFor(0, subset.size(), 1024, [&](std::size_t lo, std::size_t hi) {
+      std::array<std::uint32_t, 2> found{};
+      std::array<float, 2> squared{};
+      for (std::size_t i = lo; i != hi; ++i) {
+        const Point3f& p = s.cloud.points[subset[i]];
+        tree.knnSearch(p.data(), 2, found.data(), squared.data());
+        d[i] = std::sqrt(squared[1]);
+      }
+    });
     benchmark::DoNotOptimize(d.data());
   }
   state.counters["points"] = static_cast<double>(subset.size());

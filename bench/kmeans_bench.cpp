@@ -8,8 +8,6 @@
 // (44,278 points), standardised with lidarclust::Standardizer. The argument of each benchmark
 // is the TBB thread limit (0: all cores).
 #include <benchmark/benchmark.h>
-#include <tbb/global_control.h>
-#include <tbb/info.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -19,6 +17,7 @@
 
 #include "lidarclust/core/kmeans.hpp"
 #include "lidarclust/core/kmeans_init.hpp"
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/core/standardize.hpp"
 #include "lidarclust/core/validation_indices.hpp"
 #include "lidarclust/io/kitti_bin.hpp"
@@ -52,9 +51,9 @@ std::vector<Eigen::Vector3d> PointsDouble() {
   return out;
 }
 
-std::size_t Threads(const benchmark::State& state) {
-  const auto limit = static_cast<std::size_t>(state.range(0));
-  return limit == 0 ? static_cast<std::size_t>(tbb::info::default_concurrency()) : limit;
+int Threads(const benchmark::State& state) {
+  const auto limit = static_cast<int>(state.range(0));
+  return limit == 0 ? lidarclust::parallel::DefaultThreads() : limit;
 }
 
 lidarclust::KMeansParams Params200(std::uint64_t seed = 0) {
@@ -67,7 +66,7 @@ lidarclust::KMeansParams Params200(std::uint64_t seed = 0) {
 // Full KMeans (greedy k-means++ then Lloyd), k = 200, n_init = 1: sklearn's
 // KMeans(n_clusters=200, random_state=0, n_init=1).
 void BM_KMeans200(benchmark::State& state) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, Threads(state));
+  const lidarclust::parallel::ThreadLimit limit(Threads(state));
   const auto& points = Points();
   lidarclust::KMeansResult result;
   for (auto _ : state) {
@@ -82,7 +81,7 @@ BENCHMARK(BM_KMeans200)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealT
 
 // The greedy k-means++ initialisation alone (sklearn: kmeans_plusplus).
 void BM_KMeansPlusPlus200(benchmark::State& state) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, Threads(state));
+  const lidarclust::parallel::ThreadLimit limit(Threads(state));
   const auto points = PointsDouble();
   for (auto _ : state) {
     std::mt19937_64 rng(0);
@@ -93,7 +92,7 @@ BENCHMARK(BM_KMeansPlusPlus200)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->
 
 // Lloyd alone from the k-means++ centres of seed 0.
 void BM_Lloyd200FromCenters(benchmark::State& state) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, Threads(state));
+  const lidarclust::parallel::ThreadLimit limit(Threads(state));
   const auto& points = Points();
   std::mt19937_64 rng(0);
   const auto centers = lidarclust::detail::KMeansPlusPlusCenters(PointsDouble(), 200, rng);
@@ -109,7 +108,7 @@ BENCHMARK(BM_Lloyd200FromCenters)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)
 
 // Quality beside sklearn's: the median inertia of seeds 0..9 (timed as ten runs).
 void BM_KMeans200TenSeeds(benchmark::State& state) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, Threads(state));
+  const lidarclust::parallel::ThreadLimit limit(Threads(state));
   std::vector<double> inertia(10);
   for (auto _ : state) {
     for (std::uint64_t seed = 0; seed < inertia.size(); ++seed) {
@@ -135,7 +134,7 @@ const lidarclust::Labels& Labels200() {
 
 // Exact silhouette over all points (sklearn: silhouette_score(x, labels)).
 void BM_SilhouetteExact(benchmark::State& state) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, Threads(state));
+  const lidarclust::parallel::ThreadLimit limit(Threads(state));
   const auto& labels = Labels200();
   double value = 0.0;
   for (auto _ : state) value = lidarclust::Silhouette(Points(), labels);
@@ -145,7 +144,7 @@ BENCHMARK(BM_SilhouetteExact)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Us
 
 // Every index: CH, DB, exact silhouette, Dunn, Variety.
 void BM_AllIndices(benchmark::State& state) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, Threads(state));
+  const lidarclust::parallel::ThreadLimit limit(Threads(state));
   const auto& labels = Labels200();
   lidarclust::ValidationIndices value;
   for (auto _ : state) {
@@ -160,7 +159,7 @@ BENCHMARK(BM_AllIndices)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // CH, DB, Dunn and Variety (no silhouette): sklearn's CH and DB take tens of ms here.
 void BM_IndicesWithoutSilhouette(benchmark::State& state) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, Threads(state));
+  const lidarclust::parallel::ThreadLimit limit(Threads(state));
   const auto& labels = Labels200();
   lidarclust::ValidationParams params;
   params.silhouette = false;
@@ -176,7 +175,7 @@ BENCHMARK(BM_IndicesWithoutSilhouette)
 
 // The silhouette on a 5,000-point sample (sklearn: silhouette_score(..., sample_size=5000)).
 void BM_SilhouetteSample5000(benchmark::State& state) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, Threads(state));
+  const lidarclust::parallel::ThreadLimit limit(Threads(state));
   const auto& labels = Labels200();
   double value = 0.0;
   for (auto _ : state) value = lidarclust::Silhouette(Points(), labels, 5000, 0);
@@ -187,7 +186,7 @@ BENCHMARK(BM_SilhouetteSample5000)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond
 // The Dunn index of two clusters (each half of the scan, split at the median x): the worst
 // case for the diameter search, two large clusters.
 void BM_DunnTwoHalves(benchmark::State& state) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, Threads(state));
+  const lidarclust::parallel::ThreadLimit limit(Threads(state));
   std::vector<float> xs;
   for (const auto& p : Points()) xs.push_back(p.x());
   std::nth_element(xs.begin(), xs.begin() + static_cast<std::ptrdiff_t>(xs.size() / 2), xs.end());
@@ -202,7 +201,7 @@ BENCHMARK(BM_DunnTwoHalves)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseR
 
 // The Dunn index alone (exact).
 void BM_Dunn(benchmark::State& state) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, Threads(state));
+  const lidarclust::parallel::ThreadLimit limit(Threads(state));
   const auto& labels = Labels200();
   double value = 0.0;
   for (auto _ : state) value = lidarclust::DunnIndex(Points(), labels);

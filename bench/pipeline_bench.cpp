@@ -5,7 +5,6 @@
 // Usage: pipeline_bench [--data DIR] [--frames 000000-000019] [--repeats N] [--threads 1,2]
 //                       [--preset NAME] [--set key=value]... [--json OUT]
 #include <fmt/core.h>
-#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -14,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/io/kitti_bin.hpp"
 #include "lidarclust/pipeline/config.hpp"
 #include "lidarclust/pipeline/pipeline.hpp"
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
                            {"repeats", repeats},
                            {"config", lidarclust::ConfigToJson(config)}};
   for (const int threads : thread_counts) {
-    tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
+    const lidarclust::parallel::ThreadLimit control(threads);
     std::map<std::string, std::vector<double>> ms;
     std::map<std::string, std::vector<double>> cpu;
     std::map<std::string, std::vector<double>> points;

@@ -1,5 +1,12 @@
-# Layers, lowest first. core: algorithms only (Eigen, nanoflann, TBB, std). io: file formats.
-lidarclust_add_layer(core PUBLIC Eigen3::Eigen nanoflann::nanoflann TBB::tbb)
+# Layers, lowest first. core: algorithms only (Eigen, nanoflann, TBB or std::thread, std).
+# io: file formats.
+if(LIDARCLUST_PARALLEL STREQUAL "tbb")
+  lidarclust_add_layer(core PUBLIC Eigen3::Eigen nanoflann::nanoflann TBB::tbb)
+else()
+  lidarclust_add_layer(core PUBLIC Eigen3::Eigen nanoflann::nanoflann Threads::Threads)
+  # Public: parallel.hpp's templates must pick the backend the library was built with.
+  target_compile_definitions(lidarclust_core PUBLIC LIDARCLUST_PARALLEL_STD=1)
+endif()
 lidarclust_add_layer(io PUBLIC lidarclust_core nlohmann_json::nlohmann_json
                         PRIVATE fmt::fmt yaml-cpp)
 lidarclust_add_layer(pipeline PUBLIC lidarclust_core lidarclust_io PRIVATE fmt::fmt)

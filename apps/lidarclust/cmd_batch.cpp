@@ -1,15 +1,14 @@
 // `lidarclust batch`: the pipeline on every scan of a folder or dataset, frames in parallel,
 // resumable (done markers), splittable into shards for cluster schedulers; progress on stderr.
 #include <fmt/core.h>
-#include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <memory>
 #include <thread>
 
 #include "commands.hpp"
 #include "config_options.hpp"
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/eval/batch.hpp"
 #include "lidarclust/eval/report_json.hpp"
 #include "lidarclust/io/atomic_file.hpp"
@@ -76,11 +75,7 @@ class ProgressPrinter {
 int RunBatchCommand(const BatchOptions& o) {
   const eval::Shard shard = eval::ParseShard(o.shard);
   const PipelineConfig config = BuildConfig(o.config);
-  std::unique_ptr<tbb::global_control> limit;
-  if (o.threads > 0) {
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                  static_cast<std::size_t>(o.threads));
-  }
+  const parallel::ThreadLimit limit(o.threads);
   const eval::Dataset dataset = eval::DiscoverDataset(o.input);
   const auto selected = eval::SelectFrames(dataset, eval::ParseFrameSelection(o.frames));
   const auto frames = eval::ShardFrames(selected, shard);

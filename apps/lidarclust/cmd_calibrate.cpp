@@ -1,12 +1,10 @@
 // `lidarclust calibrate`: camera intrinsics from chessboard images, and targetless refinement of
 // the LiDAR -> camera extrinsic on KITTI-layout frames. Both write lidarclust's camera YAML.
 #include <fmt/core.h>
-#include <tbb/global_control.h>
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -17,6 +15,7 @@
 
 #include "commands.hpp"
 #include "config_options.hpp"
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/fusion/extrinsic_refinement.hpp"
 #include "lidarclust/fusion/intrinsic_calibration.hpp"
 #include "lidarclust/io/camera_yaml.hpp"
@@ -147,11 +146,7 @@ fusion::ExtrinsicFrame LoadFrame(const fs::path& data, int id, int camera,
 }
 
 int RunExtrinsic(const ExtrinsicOptions& options) {
-  std::unique_ptr<tbb::global_control> threads;
-  if (options.threads > 0) {
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    options.threads);
-  }
+  const parallel::ThreadLimit threads(options.threads);
   std::optional<fusion::CameraModel> init;
   if (!options.init.empty()) init = fusion::CameraFromYaml(io::ReadCameraYaml(options.init));
   const std::vector<int> ids = ParseFrames(options.frames);

@@ -2,12 +2,10 @@
 // (sections 1, 2, 3 and 5), one table row per method, everything per frame and aggregated as JSON.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -15,6 +13,7 @@
 #include "commands.hpp"
 #include "config_options.hpp"
 #include "eval_fusion.hpp"
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/eval/dataset.hpp"
 #include "lidarclust/eval/evaluate.hpp"
 #include "lidarclust/eval/report_json.hpp"
@@ -174,11 +173,7 @@ int RunEval(const EvalOptions& o) {
     throw std::invalid_argument(
         "eval: give at least one --pred DIR, --method NAME or --config FILE");
   }
-  std::unique_ptr<tbb::global_control> threads;
-  if (o.threads > 0) {
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    static_cast<std::size_t>(o.threads));
-  }
+  const parallel::ThreadLimit threads(o.threads);
   const eval::FrameSelection selection = eval::ParseFrameSelection(o.frames);
   const eval::Dataset dataset = eval::DiscoverDataset(o.dataset);
   const std::vector<eval::FrameRef> frames = eval::SelectFrames(dataset, selection);

@@ -1,16 +1,15 @@
 // `lidarclust fuse`: one 3D cluster per 2D detection of the camera image (issue 5, section 4),
 // an object table with distances on stdout, objects.json, a KITTI label file and .pred in --out.
 #include <fmt/core.h>
-#include <tbb/global_control.h>
 
 #include <chrono>
 #include <filesystem>
-#include <memory>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands.hpp"
 #include "config_options.hpp"
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/fusion/camera_model.hpp"
 #include "lidarclust/fusion/detection_files.hpp"
 #include "lidarclust/fusion/detector.hpp"
@@ -141,12 +140,8 @@ int Fuse(const FuseOptions& o) {
   if (sources != 1) {
     throw std::invalid_argument("fuse: give exactly one of --detector, --detections, --oracle");
   }
-  std::unique_ptr<tbb::global_control> threads;
-  if (o.threads > 0) {
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    o.threads);
-    cv::setNumThreads(o.threads);
-  }
+  const parallel::ThreadLimit threads(o.threads);
+  if (o.threads > 0) cv::setNumThreads(o.threads);
   CheckMemoryLimit({o.scan}, MaxPipelineBytesPerPoint(), 1, o.max_memory);
   const io::LoadedCloud loaded = io::ReadCloud(o.scan);
   const cv::Mat image = cv::imread(o.image, cv::IMREAD_COLOR);

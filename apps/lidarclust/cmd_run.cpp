@@ -1,12 +1,11 @@
 // `lidarclust run`: the whole pipeline on one scan, a cluster table on stdout, files in --out.
 #include <fmt/core.h>
-#include <tbb/global_control.h>
 
 #include <algorithm>
-#include <memory>
 
 #include "commands.hpp"
 #include "config_options.hpp"
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/io/cloud_file.hpp"
 #include "lidarclust/pipeline/memory_estimate.hpp"
 #include "lidarclust/pipeline/run_outputs.hpp"
@@ -30,11 +29,7 @@ struct RunOptions {
 };
 
 int Run(const RunOptions& options) {
-  std::unique_ptr<tbb::global_control> threads;
-  if (options.threads > 0) {
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    options.threads);
-  }
+  const parallel::ThreadLimit threads(options.threads);
   const PipelineConfig config = BuildConfig(options.config);
   RunInput input;
   input.path = options.scan.empty() ? DefaultSampleScan() : std::filesystem::path(options.scan);

@@ -1,7 +1,6 @@
 #include "eval_fusion.hpp"
 
 #include <fmt/core.h>
-#include <tbb/global_control.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -10,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/eval/dataset.hpp"
 #include "lidarclust/eval/evaluate.hpp"
 #include "lidarclust/eval/fusion_metrics.hpp"
@@ -137,12 +137,8 @@ void AddFusionEvalOptions(CLI::App& eval, FusionEvalOptions& o) {
 int RunFusionEval(const std::string& dataset_dir, const std::string& frame_list,
                   const std::string& json, bool per_frame, int threads,
                   const FusionEvalOptions& o) {
-  std::unique_ptr<tbb::global_control> limit;
-  if (threads > 0) {
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                  static_cast<std::size_t>(threads));
-    cv::setNumThreads(threads);
-  }
+  const parallel::ThreadLimit limit(threads);
+  if (threads > 0) cv::setNumThreads(threads);
   const eval::Dataset dataset = eval::DiscoverDataset(dataset_dir);
   if (dataset.layout != eval::DatasetLayout::kKittiObject) {
     throw std::invalid_argument("eval --fusion: " + dataset_dir +

@@ -8,9 +8,8 @@
 #include <map>
 #include <random>
 
-#include <tbb/global_control.h>
-
 #include "geometry_test_data.hpp"
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/core/voxel_grid.hpp"
 
 namespace lidarclust {
@@ -122,7 +121,7 @@ TEST(SummarizeClusters, SameResultForAnyThreadCount) {
   const PointCloud cloud = testing::LoadKittiObjectFrame("000008");
   const Labels labels = VoxelClusters(cloud);
   auto with_threads = [&](int threads) {
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    const parallel::ThreadLimit limit(threads);
     return SummarizeClusters(cloud, labels);
   };
   const std::vector<ClusterInfo> one = with_threads(1);

@@ -9,10 +9,8 @@
 #include <string>
 #include <vector>
 
-#include <tbb/global_control.h>
-#include <tbb/task_arena.h>
-
 #include "cluster_test_utils.hpp"
+#include "lidarclust/core/parallel.hpp"
 
 namespace lidarclust {
 namespace {
@@ -175,11 +173,10 @@ TEST(Dbscan, BadParametersNameTheField) {
 
 TEST(Dbscan, SameLabelsForEveryThreadCount) {
   const PointCloud cloud = RandomCloud(200000, 40.0F, 13);
-  const tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);
+  const parallel::ThreadLimit allow(8);
   Labels first;
   for (const int threads : {1, 2, 3, 8}) {
-    tbb::task_arena arena(threads);
-    const Labels labels = arena.execute([&] {
+    const Labels labels = parallel::WithThreads(threads, [&] {
       return Dbscan(cloud, AllIndices(cloud.size()), {0.5F, 5});
     });
     if (first.empty()) {

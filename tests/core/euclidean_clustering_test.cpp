@@ -11,10 +11,8 @@
 #include <string>
 #include <vector>
 
-#include <tbb/global_control.h>
-#include <tbb/task_arena.h>
-
 #include "cluster_test_utils.hpp"
+#include "lidarclust/core/parallel.hpp"
 
 namespace lidarclust {
 namespace {
@@ -286,12 +284,11 @@ TEST(EuclideanClusters, SameLabelsForEveryThreadCount) {
   PointCloud cloud = RandomCloud(200000, 60.0F, 11);
   EuclideanParams params;
   params.min_points = 3;
-  const tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);
+  const parallel::ThreadLimit allow(8);
   Labels first;
   for (const int threads : {1, 2, 3, 8}) {
-    tbb::task_arena arena(threads);
-    const Labels labels =
-        arena.execute([&] { return EuclideanClusters(cloud, AllIndices(cloud.size()), params); });
+    const Labels labels = parallel::WithThreads(
+        threads, [&] { return EuclideanClusters(cloud, AllIndices(cloud.size()), params); });
     if (first.empty()) {
       first = labels;
       EXPECT_GT(ClusterCount(first), 100);

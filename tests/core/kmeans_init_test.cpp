@@ -1,7 +1,6 @@
 #include "lidarclust/core/kmeans_init.hpp"
 
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +9,7 @@
 
 #include "kmeans_sklearn_fixture.hpp"
 #include "lidarclust/core/kmeans_random.hpp"
+#include "lidarclust/core/parallel.hpp"
 
 namespace lidarclust::detail {
 namespace {
@@ -84,11 +84,11 @@ TEST(KMeansInit, PlusPlusIsTheSameForEveryThreadCount) {
   const auto points = FixturePoints();
   std::vector<Eigen::Vector3d> reference;
   {
-    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    const parallel::ThreadLimit one(1);
     std::mt19937_64 rng(9);
     reference = KMeansPlusPlusCenters(points, 50, rng);
   }
-  const tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+  const parallel::ThreadLimit two(2);
   std::mt19937_64 rng(9);
   EXPECT_EQ(KMeansPlusPlusCenters(points, 50, rng), reference);
 }

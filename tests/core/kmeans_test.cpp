@@ -2,7 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +12,7 @@
 #include <stdexcept>
 
 #include "kmeans_sklearn_fixture.hpp"
+#include "lidarclust/core/parallel.hpp"
 
 namespace lidarclust {
 namespace {
@@ -251,11 +251,11 @@ TEST(KMeans, IdenticalForEveryThreadCount) {
   params.seed = 42;
   KMeansResult reference;
   {
-    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    const parallel::ThreadLimit one(1);
     reference = KMeans(points, params);
   }
   for (const std::size_t threads : {2U, 8U}) {
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    const parallel::ThreadLimit limit(static_cast<int>(threads));
     const KMeansResult r = KMeans(points, params);
     EXPECT_EQ(r.labels, reference.labels) << threads;
     EXPECT_EQ(r.centers, reference.centers) << threads;

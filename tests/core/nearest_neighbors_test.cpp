@@ -11,9 +11,8 @@
 #include <random>
 #include <sstream>
 
-#include <tbb/global_control.h>
-
 #include "geometry_test_data.hpp"
+#include "lidarclust/core/parallel.hpp"
 
 namespace lidarclust {
 namespace {
@@ -135,7 +134,7 @@ TEST(NearestNeighborDistances, SameResultForAnyThreadCount) {
   const PointCloud cloud = testing::LoadKittiObjectFrame("000008");
   const Indices subset = testing::EveryNth(cloud.size(), 2);
   auto with_threads = [&](int threads) {
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    const parallel::ThreadLimit limit(threads);
     return NearestNeighborDistances(cloud, subset);
   };
   const std::vector<float> one = with_threads(1);

@@ -8,10 +8,10 @@
 #include <numbers>
 #include <random>
 
-#include <tbb/global_control.h>
 #include <Eigen/Geometry>
 
 #include "geometry_test_data.hpp"
+#include "lidarclust/core/parallel.hpp"
 
 namespace lidarclust {
 namespace {
@@ -203,7 +203,7 @@ TEST(FitGroundPlane, SameSeedSameResultForAnyThreadCount) {
   params.seed = 42;
   params.probability = 1.0;  // all 1000 iterations: many parallel batches
   auto fit_with_threads = [&](int threads) {
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    const parallel::ThreadLimit limit(threads);
     return FitGroundPlane(cloud, all, params);
   };
   const PlaneFitResult one = fit_with_threads(1);

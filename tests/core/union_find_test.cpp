@@ -7,10 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
+#include "lidarclust/core/parallel.hpp"
 
 namespace lidarclust {
 namespace {
@@ -70,16 +67,13 @@ TEST(ConcurrentUnionFind, ConcurrentUnionsGiveTheSameSets) {
   const int n = 5000;
   const auto unions = RandomUnions(n, 4000, 99);
   const auto expected = NaiveComponents(n, unions);
-  const tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);
+  const parallel::ThreadLimit allow(8);
   for (const int threads : {1, 2, 8}) {
     ConcurrentUnionFind sets(n);
-    tbb::task_arena(threads).execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, unions.size(), 64),
-                        [&](const tbb::blocked_range<std::size_t>& r) {
-                          for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                            sets.Unite(unions[i].first, unions[i].second);
-                          }
-                        });
+    parallel::WithThreads(threads, [&] {
+      parallel::ParallelFor(0, unions.size(), 64, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t i = lo; i < hi; ++i) sets.Unite(unions[i].first, unions[i].second);
+      });
     });
     for (int i = 0; i < n; ++i) ASSERT_EQ(sets.Find(i), expected[i]) << threads << " threads";
   }

@@ -2,7 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +11,7 @@
 
 #include "kmeans_sklearn_fixture.hpp"
 #include "lidarclust/core/kmeans.hpp"
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/core/validation_indices_detail.hpp"
 
 namespace lidarclust {
@@ -219,11 +219,11 @@ TEST(ValidationIndices, IdenticalForEveryThreadCount) {
   const Labels labels = ReadLabels("indices_noisy.i32");
   ValidationIndices reference;
   {
-    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    const parallel::ThreadLimit one(1);
     reference = ComputeValidationIndices(points, labels, ValidationParams{});
   }
   for (const std::size_t threads : {2U, 8U}) {
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    const parallel::ThreadLimit limit(static_cast<int>(threads));
     const auto r = ComputeValidationIndices(points, labels, ValidationParams{});
     EXPECT_EQ(r.calinski_harabasz, reference.calinski_harabasz);
     EXPECT_EQ(r.davies_bouldin, reference.davies_bouldin);

@@ -3,7 +3,6 @@
 #include <fmt/core.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
 
 #include <cmath>
 #include <string>
@@ -12,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/io/kitti_bin.hpp"
 #include "lidarclust/io/kitti_object.hpp"
 #include "test_paths.hpp"
@@ -204,11 +204,11 @@ TEST(ExtrinsicRefinement, SameResultForAnyThreadCount) {
   }
   ExtrinsicRefinement one, two;
   {
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    const parallel::ThreadLimit limit(1);
     one = RefineExtrinsic(perturbed, params);
   }
   {
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    const parallel::ThreadLimit limit(2);
     two = RefineExtrinsic(perturbed, params);
   }
   EXPECT_EQ(one.T_correction, two.T_correction);

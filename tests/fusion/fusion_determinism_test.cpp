@@ -1,13 +1,12 @@
 // Determinism of the fusion: every fusion method gives identical labels, objects.json (without
 // its stage times) and label_2 text on a real KITTI frame for 1, 2 and 8 threads and run again.
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
-#include <tbb/task_arena.h>
 
 #include <opencv2/core/utility.hpp>
 
 #include <string>
 
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/eval/dataset.hpp"
 #include "lidarclust/eval/evaluate.hpp"
 #include "lidarclust/fusion/detection_files.hpp"
@@ -39,12 +38,10 @@ TEST(FusionDeterminism, EveryMethodIdenticalForOneTwoAndEightThreadsAndAcrossRun
     FusionParams params;
     params.method = method;
     const auto run = [&](int threads) {
-      const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                                      static_cast<std::size_t>(threads));
+      const parallel::ThreadLimit limit(threads);
       cv::setNumThreads(threads);
-      tbb::task_arena arena(threads);
-      return arena.execute([&] {
-        EXPECT_EQ(tbb::this_task_arena::max_concurrency(), threads);
+      return parallel::WithThreads(threads, [&] {
+        EXPECT_EQ(parallel::MaxThreads(), threads);
         const FusionResult r = RunFusion(frame.scan.cloud, detections, camera, params);
         nlohmann::ordered_json json = ObjectsJson("000008", r);
         json.erase("stages_ms");

@@ -2,12 +2,11 @@
 // clusters.csv, clusters.json, metrics.json without its timing fields, validation indices) on a
 // real KITTI scan for 1, 2 and 8 TBB threads and when run again with the same seed.
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
-#include <tbb/task_arena.h>
 
 #include <string>
 #include <vector>
 
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/io/kitti_bin.hpp"
 #include "lidarclust/pipeline/config.hpp"
 #include "lidarclust/pipeline/pipeline.hpp"
@@ -32,14 +31,12 @@ struct Outputs {
   bool operator==(const Outputs&) const = default;
 };
 
-/// Runs `fn` with exactly `threads` TBB threads (a global limit and an arena of that size).
+/// Runs `fn` with exactly `threads` threads (a global limit and a scope of that size).
 template <typename Fn>
 auto WithThreads(int threads, Fn fn) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                                  static_cast<std::size_t>(threads));
-  tbb::task_arena arena(threads);
-  return arena.execute([&] {
-    EXPECT_EQ(tbb::this_task_arena::max_concurrency(), threads);
+  const parallel::ThreadLimit limit(threads);
+  return parallel::WithThreads(threads, [&] {
+    EXPECT_EQ(parallel::MaxThreads(), threads);
     return fn();
   });
 }

@@ -5,9 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include <tbb/parallel_for.h>
-
 #include "lidarclust/core/input_checks.hpp"
+#include "lidarclust/core/parallel.hpp"
 
 namespace lidarclust {
 namespace {
@@ -90,7 +89,7 @@ std::vector<ClusterInfo> SummarizeClusters(const PointCloud& cloud, const Labels
   }
   std::vector<ClusterInfo> infos(num_ids);
   // One task per cluster, each writing only its own entry: independent of the thread count.
-  tbb::parallel_for(std::size_t{0}, num_ids, [&](std::size_t id) {
+  parallel::ParallelForEach(0, num_ids, [&](std::size_t id) {
     ClusterInfo& info = infos[id];
     info.id = static_cast<std::int32_t>(id);
     info.num_points = groups.Count(id);

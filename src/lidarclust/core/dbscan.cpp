@@ -7,10 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "lidarclust/core/dbscan_neighbourhood.hpp"
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/core/union_find.hpp"
 #include "lidarclust/core/voxel_hash.hpp"
 #include "lidarclust/core/voxel_hash_link.hpp"
@@ -157,15 +155,13 @@ Labels Dbscan(const PointCloud& cloud, const Indices& subset, const DbscanParams
 
   // 3. Labels: core points take their cell's cluster, border points the lowest cluster among
   // their core neighbours (their own cell's, if it has a core point, is one of them).
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 1024),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t c = range.begin(); c < range.end(); ++c) {
-                        for (std::uint32_t i = grid.cell_begin[c]; i < grid.cell_begin[c + 1];
-                             ++i) {
-                          if (core[i] != 0) labels[grid.cloud_index[i]] = cell_id[c];
-                        }
-                      }
-                    });
+  parallel::ParallelFor(0, cells, 1024, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t c = lo; c < hi; ++c) {
+      for (std::uint32_t i = grid.cell_begin[c]; i < grid.cell_begin[c + 1]; ++i) {
+        if (core[i] != 0) labels[grid.cloud_index[i]] = cell_id[c];
+      }
+    }
+  });
   ParallelOverColumns(
       grid, [&](std::size_t k, detail::ColumnSweep& sweep, std::vector<NearCell>& near) {
         const auto has_non_core = [&](std::uint32_t a) { return all_core[a] == 0; };

@@ -9,9 +9,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/core/voxel_hash.hpp"
 #include "lidarclust/core/voxel_hash_link.hpp"
 
@@ -152,15 +150,12 @@ void ForEachNeighbourhood(const CellGrid& grid, std::size_t k, ColumnSweep& swee
 
 template <class PerColumn>
 void ParallelOverColumns(const CellGrid& grid, const PerColumn& per_column) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.ColumnCount(), kColumnGrain),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      std::vector<NearCell> near;
-                      near.reserve(128);
-                      ColumnSweep sweep(grid, kReach, /*forward_only=*/false);
-                      for (std::size_t k = range.begin(); k < range.end(); ++k) {
-                        per_column(k, sweep, near);
-                      }
-                    });
+  parallel::ParallelFor(0, grid.ColumnCount(), kColumnGrain, [&](std::size_t lo, std::size_t hi) {
+    std::vector<NearCell> near;
+    near.reserve(128);
+    ColumnSweep sweep(grid, kReach, /*forward_only=*/false);
+    for (std::size_t k = lo; k < hi; ++k) per_column(k, sweep, near);
+  });
 }
 
 }  // namespace lidarclust::detail::dbscan

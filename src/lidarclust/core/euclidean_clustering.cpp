@@ -8,9 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/core/union_find.hpp"
 #include "lidarclust/core/voxel_hash.hpp"
 #include "lidarclust/core/voxel_hash_link.hpp"
@@ -117,20 +115,18 @@ GrowingLinker MakeGrowingLinker(const CellGrid& grid, const EuclideanParams& par
   GrowingLinker linker{grid, params.tolerance_m, params.tolerance_growth_per_m, {}, {}};
   linker.range_m.resize(grid.PointCount());
   linker.cell_reach.resize(grid.CellCount());
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, grid.CellCount(), 1024),
-      [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t c = range.begin(); c < range.end(); ++c) {
-          float max_range = 0.0F;
-          for (std::uint32_t i = grid.cell_begin[c]; i < grid.cell_begin[c + 1]; ++i) {
-            linker.range_m[i] = Point3f(grid.x[i], grid.y[i], grid.z[i]).norm();
-            max_range = std::max(max_range, linker.range_m[i]);
-          }
-          linker.cell_reach[c] = (params.tolerance_m +
-                                  static_cast<double>(params.tolerance_growth_per_m) * max_range) *
-                                 (1.0 + kSlack);
-        }
-      });
+  parallel::ParallelFor(0, grid.CellCount(), 1024, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t c = lo; c < hi; ++c) {
+      float max_range = 0.0F;
+      for (std::uint32_t i = grid.cell_begin[c]; i < grid.cell_begin[c + 1]; ++i) {
+        linker.range_m[i] = Point3f(grid.x[i], grid.y[i], grid.z[i]).norm();
+        max_range = std::max(max_range, linker.range_m[i]);
+      }
+      linker.cell_reach[c] =
+          (params.tolerance_m + static_cast<double>(params.tolerance_growth_per_m) * max_range) *
+          (1.0 + kSlack);
+    }
+  });
   return linker;
 }
 
@@ -256,15 +252,13 @@ Labels EuclideanClusters(const PointCloud& cloud, const Indices& subset,
       detail::NumberSets(sets, first_index, [&](std::uint32_t root) {
         return set_size[root] >= params.min_points && set_size[root] <= params.max_points;
       });
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 1024),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t c = range.begin(); c < range.end(); ++c) {
-                        for (std::uint32_t i = grid.cell_begin[c]; i < grid.cell_begin[c + 1];
-                             ++i) {
-                          labels[grid.cloud_index[i]] = cell_id[c];
-                        }
-                      }
-                    });
+  parallel::ParallelFor(0, cells, 1024, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t c = lo; c < hi; ++c) {
+      for (std::uint32_t i = grid.cell_begin[c]; i < grid.cell_begin[c + 1]; ++i) {
+        labels[grid.cloud_index[i]] = cell_id[c];
+      }
+    }
+  });
   return labels;
 }
 

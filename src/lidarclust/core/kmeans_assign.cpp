@@ -5,9 +5,7 @@
 #include <limits>
 #include <numeric>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
+#include "lidarclust/core/parallel.hpp"
 
 namespace lidarclust::detail {
 namespace {
@@ -149,9 +147,9 @@ void CenterTable::Update(const std::vector<Eigen::Vector3d>& centers) {
     for (; r > 0 && nearer(value, list[r - 1]); --r) list[r] = list[r - 1];
     list[r] = value;
   };
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, k), [&](const auto& rows) {
+  parallel::ParallelFor(0, k, 1, [&](std::size_t rows_begin, std::size_t rows_end) {
     std::vector<double> row(k);
-    for (std::size_t a = rows.begin(); a != rows.end(); ++a) {
+    for (std::size_t a = rows_begin; a != rows_end; ++a) {
       for (std::size_t b = 0; b < k; ++b) row[b] = SquaredDistance(*this, b, centers[a]);
       Neighbour* list = neighbours.data() + a * k;
       for (std::size_t r = 0; r < k; ++r) {
@@ -230,10 +228,10 @@ std::size_t AssignStep(const std::vector<Eigen::Vector3d>& points, const CenterT
   const Chunks chunks(points.size());
   const std::size_t k = table.size();
   std::vector<std::size_t> changed(chunks.count, 0);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, chunks.count, 1),
-      [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t c = range.begin(); c != range.end(); ++c) {
+  parallel::ParallelFor(
+      0, chunks.count, 1,
+      [&](std::size_t chunks_begin, std::size_t chunks_end) {
+        for (std::size_t c = chunks_begin; c != chunks_end; ++c) {
           double* chunk_sums = sums != nullptr ? sums->sums.data() + c * k * 3 : nullptr;
           std::int64_t* chunk_counts = sums != nullptr ? sums->counts.data() + c * k : nullptr;
           if (sums != nullptr) {
@@ -266,7 +264,7 @@ std::size_t AssignStep(const std::vector<Eigen::Vector3d>& points, const CenterT
           }
         }
       },
-      tbb::simple_partitioner());
+      parallel::Chunking::kSimple);
   return std::accumulate(changed.begin(), changed.end(), std::size_t{0});
 }
 

@@ -5,9 +5,8 @@
 #include <cstdint>
 #include <numeric>
 
-#include <tbb/parallel_for.h>
-
 #include "lidarclust/core/kmeans_random.hpp"
+#include "lidarclust/core/parallel.hpp"
 
 namespace lidarclust::detail {
 namespace {
@@ -175,8 +174,8 @@ std::vector<Eigen::Vector3d> KMeansPlusPlusCenters(const std::vector<Eigen::Vect
     const double total = tree.Potential();
     for (auto& c : candidates) c = tree.Sample(UniformUnit(rng) * total);
     // One task per candidate, each summing sequentially: the same for any thread count.
-    tbb::parallel_for(std::size_t{0}, trials,
-                      [&](std::size_t t) { potentials[t] = tree.PotentialWith(candidates[t]); });
+    parallel::ParallelForEach(
+        0, trials, [&](std::size_t t) { potentials[t] = tree.PotentialWith(candidates[t]); });
     const auto best = std::min_element(potentials.begin(), potentials.end()) - potentials.begin();
     centers.push_back(candidates[static_cast<std::size_t>(best)]);
     tree.Add(centers.back());

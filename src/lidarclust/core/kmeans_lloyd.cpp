@@ -5,9 +5,8 @@
 #include <cstdint>
 #include <numeric>
 
-#include <tbb/parallel_for.h>
-
 #include "lidarclust/core/kmeans_assign.hpp"
+#include "lidarclust/core/parallel.hpp"
 
 namespace lidarclust::detail {
 namespace {
@@ -40,7 +39,7 @@ void RelocateEmptyClusters(const std::vector<Eigen::Vector3d>& points,
   }
   if (empty.empty()) return;
   std::vector<double> dist2(points.size());
-  tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
+  parallel::ParallelForEach(0, points.size(), [&](std::size_t i) {
     dist2[i] = (points[i] - centers[static_cast<std::size_t>(labels[i])]).squaredNorm();
   });
   std::vector<std::uint32_t> order(points.size());
@@ -124,7 +123,7 @@ double SumSquaredDistances(const std::vector<Eigen::Vector3d>& points, const Lab
                            const std::vector<Eigen::Vector3d>& centers) {
   const Chunks chunks(points.size());
   std::vector<double> partial(chunks.count, 0.0);
-  tbb::parallel_for(std::size_t{0}, chunks.count, [&](std::size_t c) {
+  parallel::ParallelForEach(0, chunks.count, [&](std::size_t c) {
     double sum = 0.0;
     const std::size_t end = std::min(points.size(), (c + 1) * chunks.size);
     for (std::size_t i = c * chunks.size; i < end; ++i) {

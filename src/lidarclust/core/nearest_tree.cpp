@@ -7,10 +7,9 @@
 #include <cstdint>
 #include <limits>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <Eigen/Core>
 
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/core/radix_sort.hpp"
 
 namespace lidarclust::detail {
@@ -239,17 +238,15 @@ std::vector<float> AllNearestDistances(const PointCloud& cloud, const Indices& s
   if (n < 2) return distances;
   const RadixTree tree = BuildTree(cloud, subset);
   // Each leaf writes only its own points, so the result does not depend on the partition.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tree.leaves.size(), kGrainLeaves),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                        const Node& leaf = tree.nodes[tree.leaves[k]];
-                        const Lanes best = SearchLeaf(tree, tree.leaves[k]);
-                        for (std::uint32_t i = leaf.begin; i < leaf.end; ++i) {
-                          distances[tree.position[i]] =
-                              std::sqrt(best[static_cast<Eigen::Index>(i - leaf.begin)]);
-                        }
-                      }
-                    });
+  parallel::ParallelFor(0, tree.leaves.size(), kGrainLeaves, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k != hi; ++k) {
+      const Node& leaf = tree.nodes[tree.leaves[k]];
+      const Lanes best = SearchLeaf(tree, tree.leaves[k]);
+      for (std::uint32_t i = leaf.begin; i < leaf.end; ++i) {
+        distances[tree.position[i]] = std::sqrt(best[static_cast<Eigen::Index>(i - leaf.begin)]);
+      }
+    }
+  });
   return distances;
 }
 

@@ -10,10 +10,10 @@
 #include <stdexcept>
 #include <string>
 
-#include <tbb/parallel_for.h>
 #include <Eigen/Eigenvalues>
 
 #include "lidarclust/core/input_checks.hpp"
+#include "lidarclust/core/parallel.hpp"
 
 namespace lidarclust {
 namespace {
@@ -206,7 +206,7 @@ PlaneFitResult FitGroundPlane(const PointCloud& cloud, const Indices& subset,
     // Samples are drawn sequentially from the one generator, then scored in parallel: each
     // hypothesis is scored by one task, so the scores do not depend on the thread count.
     for (int h = 0; h < count; ++h) batch[h] = HypothesisFromSample(sample, rng, min_normal_z);
-    tbb::parallel_for(0, count, [&](int h) {
+    parallel::ParallelForEach(0, static_cast<std::size_t>(count), [&](std::size_t h) {
       if (batch[h].valid) Score(sample, params.cost, params.distance_threshold_m, batch[h]);
     });
     for (int h = 0; h < count; ++h) {

@@ -10,8 +10,7 @@
 #include <limits>
 #include <vector>
 
-#include <tbb/parallel_for.h>
-
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/core/validation_indices_detail.hpp"
 
 namespace lidarclust::detail {
@@ -168,7 +167,7 @@ double MinInterClusterDistance(const GroupedPoints& groups) {
   // Queries share the best distance found so far as their search radius; the minimum itself is
   // exact whatever order the queries run in.
   std::atomic<double> global_best2{kInf};
-  tbb::parallel_for(std::size_t{0}, tree.Points().size(), [&](std::size_t i) {
+  parallel::ParallelForEach(0, tree.Points().size(), [&](std::size_t i) {
     double best2 = global_best2.load(std::memory_order_relaxed);
     const double before = best2;
     tree.NearestOther(tree.Points()[i], tree.Clusters()[i], 0, best2);

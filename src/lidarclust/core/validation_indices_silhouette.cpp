@@ -8,9 +8,7 @@
 #include <limits>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/core/validation_indices_detail.hpp"
 
 #if defined(__AVX__)
@@ -128,9 +126,9 @@ double SilhouetteOfGroups(const GroupedPoints& groups) {
   }
   std::vector<double> silhouette(n, 0.0);
   const std::size_t num_quads = (n + kQueries - 1) / kQueries;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_quads), [&](const auto& quads) {
+  parallel::ParallelFor(0, num_quads, 1, [&](std::size_t quads_begin, std::size_t quads_end) {
     std::vector<double> sums(k * kQueries);
-    for (std::size_t quad = quads.begin(); quad != quads.end(); ++quad) {
+    for (std::size_t quad = quads_begin; quad != quads_end; ++quad) {
       const std::size_t first = quad * kQueries;
       const std::size_t count = std::min(kQueries, n - first);
       float qx[kQueries], qy[kQueries], qz[kQueries];

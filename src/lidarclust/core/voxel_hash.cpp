@@ -9,8 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "lidarclust/core/parallel.hpp"
 
 namespace lidarclust::detail {
 namespace {
@@ -82,12 +81,9 @@ void RadixPasses(std::vector<std::uint64_t>& words, Indices* payload, int low_bi
   for (int pass = 0; pass < passes; ++pass) {
     const int shift = low_bit + pass * digit_bits;
     const auto for_chunks = [&](const auto& body) {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1),
-                        [&](const tbb::blocked_range<std::size_t>& range) {
-                          for (std::size_t c = range.begin(); c < range.end(); ++c) {
-                            body(c, c * kGrain, std::min(n, (c + 1) * kGrain));
-                          }
-                        });
+      parallel::ParallelFor(0, chunks, 1, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t c = lo; c < hi; ++c) body(c, c * kGrain, std::min(n, (c + 1) * kGrain));
+      });
     };
     for_chunks([&](std::size_t c, std::size_t begin, std::size_t end) {
       std::size_t* count = &offset[c * buckets];
@@ -172,36 +168,34 @@ CellGrid BuildCellGrid(const PointCloud& cloud, const Indices& subset, double ce
   // the inverse side is monotone in the coordinate and off by far less than the callers' slack.
   const double inverse_side = 1.0 / cell_size_m;
   std::vector<std::uint64_t> keys(n);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t i = range.begin(); i < range.end(); ++i) {
-                        const Point3f& p = cloud.points[finite.index[i]];
-                        std::uint64_t key = 0;
-                        for (int a = 0; a < 3; ++a) {
-                          // x >= origin, so truncation is the floor (and cheaper than it).
-                          const auto c = static_cast<std::int64_t>(
-                              (static_cast<double>(p[a]) - grid.origin_m[a]) * inverse_side);
-                          const std::int64_t cell = std::min(c, grid.extent[a] - 1);
-                          key = (key << bits[a]) | static_cast<std::uint64_t>(cell);
-                        }
-                        keys[i] = key;
-                      }
-                    });
+  parallel::ParallelFor(0, n, kGrain, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      const Point3f& p = cloud.points[finite.index[i]];
+      std::uint64_t key = 0;
+      for (int a = 0; a < 3; ++a) {
+        // x >= origin, so truncation is the floor (and cheaper than it).
+        const auto c = static_cast<std::int64_t>((static_cast<double>(p[a]) - grid.origin_m[a]) *
+                                                 inverse_side);
+        const std::int64_t cell = std::min(c, grid.extent[a] - 1);
+        key = (key << bits[a]) | static_cast<std::uint64_t>(cell);
+      }
+      keys[i] = key;
+    }
+  });
   grid.cloud_index = std::move(finite.index);
   RadixSort(keys, grid.cloud_index, bits[0] + bits[1] + bits[2]);
 
   grid.x.resize(n);
   grid.y.resize(n);
   grid.z.resize(n);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t i = range.begin(); i < range.end(); ++i) {
-                        const Point3f& p = cloud.points[grid.cloud_index[i]];
-                        grid.x[i] = p.x();
-                        grid.y[i] = p.y();
-                        grid.z[i] = p.z();
-                      }
-                    });
+  parallel::ParallelFor(0, n, kGrain, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      const Point3f& p = cloud.points[grid.cloud_index[i]];
+      grid.x[i] = p.x();
+      grid.y[i] = p.y();
+      grid.z[i] = p.z();
+    }
+  });
 
   // Runs of equal keys are cells; runs of equal (x, y) are columns.
   const std::uint64_t z_mask = (std::uint64_t{1} << grid.bits_z) - 1U;

@@ -14,9 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/core/union_find.hpp"
 #include "lidarclust/core/voxel_hash.hpp"
 
@@ -78,27 +76,26 @@ void LinkNeighbourCells(const CellGrid& grid, const Linker& linker, ConcurrentUn
     if (!touching) {
       root_after_touching.resize(grid.CellCount());
       column_root.assign(grid.ColumnCount(), kNone);
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.ColumnCount(), kColumnGrain),
-                        [&](const tbb::blocked_range<std::size_t>& range) {
-                          for (std::size_t k = range.begin(); k < range.end(); ++k) {
-                            std::uint32_t common = kNone;
-                            for (std::uint32_t c = grid.column_begin[k];
-                                 c < grid.column_begin[k + 1]; ++c) {
-                              const std::uint32_t root = linker.Active(c) ? sets.Find(c) : kNone;
-                              root_after_touching[c] = root;
-                              common = c == grid.column_begin[k] || root == common ? root : kNone;
-                            }
-                            column_root[k] = common;
-                          }
-                        });
+      parallel::ParallelFor(
+          0, grid.ColumnCount(), kColumnGrain, [&](std::size_t lo, std::size_t hi) {
+            for (std::size_t k = lo; k < hi; ++k) {
+              std::uint32_t common = kNone;
+              for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
+                const std::uint32_t root = linker.Active(c) ? sets.Find(c) : kNone;
+                root_after_touching[c] = root;
+                common = c == grid.column_begin[k] || root == common ? root : kNone;
+              }
+              column_root[k] = common;
+            }
+          });
     }
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, grid.ColumnCount(), kColumnGrain),
-        [&](const tbb::blocked_range<std::size_t>& range) {
+    parallel::ParallelFor(
+        0, grid.ColumnCount(), kColumnGrain,
+        [&](std::size_t columns_begin, std::size_t columns_end) {
           LinkScratch scratch;
           std::vector<Neighbour> columns;
           ColumnSweep sweep(grid, max_reach_cells, /*forward_only=*/true);
-          for (std::size_t k = range.begin(); k < range.end(); ++k) {
+          for (std::size_t k = columns_begin; k < columns_end; ++k) {
             const std::uint32_t first = grid.column_begin[k];
             const std::uint32_t last = grid.column_begin[k + 1];
             double column_reach = 0.0;

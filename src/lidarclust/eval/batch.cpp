@@ -2,9 +2,6 @@
 
 #include <fmt/core.h>
 #include <signal.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -16,6 +13,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/io/atomic_file.hpp"
 
 namespace lidarclust::eval {
@@ -194,10 +192,9 @@ BatchReport RunBatch(const std::vector<FrameRef>& frames, const FrameProcessor& 
   if (settings.threads == 1) {
     for (std::size_t k = 0; k < todo.size(); ++k) run_one(k);
   } else {
-    tbb::task_arena arena(settings.threads == 0 ? tbb::task_arena::automatic : settings.threads);
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const auto& r) {
-        for (std::size_t k = r.begin(); k != r.end(); ++k) run_one(k);
+    parallel::WithThreads(settings.threads, [&] {
+      parallel::ParallelFor(0, todo.size(), 1, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t k = lo; k != hi; ++k) run_one(k);
       });
     });
   }

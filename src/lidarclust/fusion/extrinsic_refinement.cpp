@@ -1,7 +1,6 @@
 #include "lidarclust/fusion/extrinsic_refinement.hpp"
 
 #include <fmt/core.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -11,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/fusion/projection.hpp"
 
 namespace lidarclust::fusion {
@@ -236,7 +236,7 @@ double ExtrinsicAlignment::Score(const Eigen::Matrix4d& T_correction, std::size_
   const Eigen::Vector3d t = T_correction.topRightCorner<3, 1>();
   std::vector<double> partial(frames_.size(), 0.0);
   // One task per frame, summed in frame order afterwards: the same result for any thread count.
-  tbb::parallel_for(std::size_t{0}, frames_.size(), [&](std::size_t f) {
+  parallel::ParallelForEach(0, frames_.size(), [&](std::size_t f) {
     const Frame& frame = frames_[f];
     const IntrinsicProjector& projector = *frame.projector;
     double sum = 0.0;
