@@ -175,15 +175,19 @@ BatchReport RunBatch(const std::vector<FrameRef>& frames, const FrameProcessor& 
   const auto run_one = [&](std::size_t k) {
     const std::size_t i = static_cast<std::size_t>(todo[k] - frames.data());
     std::string error;
+    bool ok = false;
     try {
       const FrameOutputs out = process(LoadFrame(frames[i]));
       WriteFrame(settings.out_dir, frames[i], out);
       timings[i] = out.timing;
-      written[i] = true;
+      ok = true;
     } catch (const std::exception& e) {
       error = e.what();
     }
     const std::lock_guard lock(mutex);
+    // Under the lock: a std::vector<bool> packs many frames into one word, so unlocked writes
+    // of two frames would race (ThreadSanitizer found it) and could lose a written frame.
+    written[i] = ok;
     errors[i] = std::move(error);
     ++progress.finished;
     if (!written[i]) ++progress.failed;
