@@ -1,14 +1,23 @@
 #!/usr/bin/env bash
-# The sanitizer runs of CI (issue 7). Usage: scripts/sanitize.sh [asan|tsan|all]  (default all)
+# The sanitizer runs of CI (issue 7). Usage: scripts/sanitize.sh [asan|asan-core|tsan|all]
+# (default all: asan then tsan).
 #   asan: every library, the CLI and every test program built with AddressSanitizer +
 #         UndefinedBehaviorSanitizer (-DLIDARCLUST_SANITIZE=address,undefined) in build/asan,
-#         and the whole ctest suite run there (the install/find_package consumer included).
-#   asan-core: the same build, but only test_io, test_core and test_pipeline (what CI runs).
-#   tsan: ThreadSanitizer build in build/tsan of the programs that run our parallel (TBB) code:
-#         test_core (K-means, Euclidean, DBSCAN, nearest neighbours, RANSAC, indices, voxel hash,
-#         each also with 1..8 threads), test_pipeline (the pipeline with TBB's default of one
-#         thread per core) and test_eval (batch with several workers); with
-#         scripts/tsan.supp (TBB's own internals only, each entry justified there).
+#         and the ctest suite run there: every test program (test_core, test_io, test_pipeline,
+#         test_eval, test_fusion, test_viz, test_cli with the ASan CLI, the 10-million-point
+#         limit test, the install/find_package consumer). Left out, and only it: the label
+#         `large` (the 100-million-point limit test: ~6 GB without ASan, and ASan's shadow
+#         memory and redzones would take it past this machine's memory; CI runs it without
+#         sanitizers). This is what CI runs.
+#   asan-core: the same build, but only test_io, test_core and test_pipeline (a quicker check).
+#   tsan: ThreadSanitizer build in build/tsan with the std::thread backend of the parallel
+#         layer (-DLIDARCLUST_PARALLEL=std, src/lidarclust/core/parallel.hpp: every hand-off is
+#         a std::thread start or join, which TSan sees; Debian's libtbb is not instrumented, so
+#         the tbb backend cannot be checked by TSan). The programs that run parallel code:
+#         test_core (every method also with 1..8 threads), test_pipeline (all but its
+#         determinism test, see below), test_eval (batch with several workers), test_fusion (the
+#         fusion determinism test, extrinsic refinement with 1 and 2 threads) and test_viz (the
+#         renders run the pipeline). scripts/tsan.supp holds no entry (it says why).
 # Any finding aborts the test that hit it, so the run fails. Benchmarks are not built here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,42 +25,49 @@ jobs=${LIDARCLUST_JOBS:-$(nproc)}
 what=${1:-all}
 shared=${LIDARCLUST_SHARED_DATA_DIR:-$PWD/../shared/data}
 
-configure() {  # configure DIR SANITIZERS
+configure() {  # configure DIR SANITIZERS [CMAKE ARGS...]
   cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLIDARCLUST_WERROR=ON \
     -DLIDARCLUST_SANITIZE="$2" -DLIDARCLUST_BUILD_TESTS=ON -DLIDARCLUST_BUILD_BENCH=OFF \
-    -DLIDARCLUST_SHARED_DATA_DIR="$shared" >/dev/null
+    -DLIDARCLUST_SHARED_DATA_DIR="$shared" "${@:3}" >/dev/null
 }
 
+export ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+
 if [ "$what" = asan ] || [ "$what" = all ]; then
-  echo "== AddressSanitizer + UndefinedBehaviorSanitizer (build/asan): build"
+  echo "== AddressSanitizer + UndefinedBehaviorSanitizer (build/asan): build everything"
   configure build/asan address,undefined
   cmake --build build/asan -j "$jobs"
-  echo "== AddressSanitizer + UndefinedBehaviorSanitizer: all tests"
-  ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1 \
-  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    ctest --test-dir build/asan --output-on-failure -j "$jobs"
+  echo "== AddressSanitizer + UndefinedBehaviorSanitizer: every test but the label 'large'"
+  ctest --test-dir build/asan --output-on-failure -j "$jobs" -LE large
 fi
 
 if [ "$what" = asan-core ]; then
-  # The subset CI runs: the parsers (test_io, the fuzzers' regression inputs among them), the
-  # algorithms (test_core) and the pipeline (test_pipeline), each clean under ASan + UBSan.
   echo "== AddressSanitizer + UndefinedBehaviorSanitizer (build/asan): test_io, test_core, test_pipeline"
   configure build/asan address,undefined
   cmake --build build/asan -j "$jobs" --target test_io test_core test_pipeline
   for program in test_io test_core test_pipeline; do
-    ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1 \
-    UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-      "build/asan/tests/$program" --gtest_brief=1
+    "build/asan/tests/$program" --gtest_brief=1
   done
 fi
 
 if [ "$what" = tsan ] || [ "$what" = all ]; then
-  echo "== ThreadSanitizer (build/tsan): build the parallel code's tests"
-  configure build/tsan thread
-  cmake --build build/tsan -j "$jobs" --target test_core test_pipeline test_eval
-  echo "== ThreadSanitizer: test_core, test_pipeline, test_eval"
-  for program in test_core test_pipeline test_eval; do
+  programs=(test_core test_pipeline test_eval test_fusion test_viz)
+  echo "== ThreadSanitizer (build/tsan, std::thread backend): build ${programs[*]}"
+  configure build/tsan thread -DLIDARCLUST_PARALLEL=std
+  cmake --build build/tsan -j "$jobs" --target "${programs[@]}"
+  for program in "${programs[@]}"; do
+    filter=()
+    # Left out under TSan, and only it: the pipeline determinism test (45 whole pipelines: 9
+    # methods x 5 runs with 1, 2 and 8 threads, the study preset's k = 200 K-means and exact
+    # silhouette among them) ran over 13 minutes under TSan on this loaded 2-core machine
+    # without finishing. Its parallel code is what test_core runs under TSan, method by method
+    # with 1..8 threads; the test itself runs in every normal build (both backends).
+    if [ "$program" = test_pipeline ]; then
+      filter=(--gtest_filter=-Determinism.EveryMethodIdenticalForOneTwoAndEightThreadsAndAcrossRuns)
+    fi
+    echo "== ThreadSanitizer: $program ${filter[*]}"
     TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp" \
-      "build/tsan/tests/$program" --gtest_brief=1
+      "build/tsan/tests/$program" --gtest_brief=1 "${filter[@]}"
   done
 fi
