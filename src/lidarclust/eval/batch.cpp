@@ -2,9 +2,6 @@
 
 #include <fmt/core.h>
 #include <signal.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -16,6 +13,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "lidarclust/core/parallel.hpp"
 #include "lidarclust/io/atomic_file.hpp"
 
 namespace lidarclust::eval {
@@ -177,15 +175,19 @@ BatchReport RunBatch(const std::vector<FrameRef>& frames, const FrameProcessor& 
   const auto run_one = [&](std::size_t k) {
     const std::size_t i = static_cast<std::size_t>(todo[k] - frames.data());
     std::string error;
+    bool ok = false;
     try {
       const FrameOutputs out = process(LoadFrame(frames[i]));
       WriteFrame(settings.out_dir, frames[i], out);
       timings[i] = out.timing;
-      written[i] = true;
+      ok = true;
     } catch (const std::exception& e) {
       error = e.what();
     }
     const std::lock_guard lock(mutex);
+    // Under the lock: a std::vector<bool> packs many frames into one word, so unlocked writes
+    // of two frames would race (ThreadSanitizer found it) and could lose a written frame.
+    written[i] = ok;
     errors[i] = std::move(error);
     ++progress.finished;
     if (!written[i]) ++progress.failed;
@@ -194,10 +196,9 @@ BatchReport RunBatch(const std::vector<FrameRef>& frames, const FrameProcessor& 
   if (settings.threads == 1) {
     for (std::size_t k = 0; k < todo.size(); ++k) run_one(k);
   } else {
-    tbb::task_arena arena(settings.threads == 0 ? tbb::task_arena::automatic : settings.threads);
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const auto& r) {
-        for (std::size_t k = r.begin(); k != r.end(); ++k) run_one(k);
+    parallel::WithThreads(settings.threads, [&] {
+      parallel::ParallelFor(0, todo.size(), 1, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t k = lo; k != hi; ++k) run_one(k);
       });
     });
   }
