@@ -8,8 +8,8 @@
 #         limit test, the install/find_package consumer). Left out, and only it: the label
 #         `large` (the 100-million-point limit test: ~6 GB without ASan, and ASan's shadow
 #         memory and redzones would take it past this machine's memory; CI runs it without
-#         sanitizers). This is what CI runs.
-#   asan-core: the same build, but only test_io, test_core and test_pipeline (a quicker check).
+#         sanitizers). Not in CI yet: never run to its end (stopped for time on 2026-12-15).
+#   asan-core: the same build, but only test_io, test_core and test_pipeline: what CI runs.
 #   tsan: ThreadSanitizer build in build/tsan with the std::thread backend of the parallel
 #         layer (-DLIDARCLUST_PARALLEL=std, src/lidarclust/core/parallel.hpp: every hand-off is
 #         a std::thread start or join, which TSan sees; Debian's libtbb is not instrumented, so
@@ -17,7 +17,9 @@
 #         test_core (every method also with 1..8 threads), test_pipeline (all but its
 #         determinism test, see below), test_eval (batch with several workers), test_fusion (the
 #         fusion determinism test, extrinsic refinement with 1 and 2 threads) and test_viz (the
-#         renders run the pipeline). scripts/tsan.supp holds no entry (it says why).
+#         renders run the pipeline); TSAN_PROGRAMS="..." runs a subset (CI: test_core,
+#         test_pipeline, test_eval). scripts/tsan.supp: only entries for GDAL and OpenCV (it says
+#         why).
 # Any finding aborts the test that hit it, so the run fails. Benchmarks are not built here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -52,7 +54,8 @@ if [ "$what" = asan-core ]; then
 fi
 
 if [ "$what" = tsan ] || [ "$what" = all ]; then
-  programs=(test_core test_pipeline test_eval test_fusion test_viz)
+  # TSAN_PROGRAMS narrows the list (CI: test_core test_pipeline test_eval, for time).
+  read -r -a programs <<<"${TSAN_PROGRAMS:-test_core test_pipeline test_eval test_fusion test_viz}"
   echo "== ThreadSanitizer (build/tsan, std::thread backend): build ${programs[*]}"
   configure build/tsan thread -DLIDARCLUST_PARALLEL=std
   cmake --build build/tsan -j "$jobs" --target "${programs[@]}"
