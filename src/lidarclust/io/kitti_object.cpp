@@ -1,7 +1,7 @@
 #include "lidarclust/io/kitti_object.hpp"
 
-#include <Eigen/LU>
 #include <fmt/core.h>
+#include <Eigen/LU>
 
 #include "lidarclust/io/atomic_file.hpp"
 
