@@ -95,12 +95,12 @@ TEST(KittiObjectCalib, MalformedLinesNameFileAndLine) {
       {"missing", replace(kCalib, "Tr_imu_to_velo: 1 0 0 0 0 1 0 0 0 0 1 0\n", ""),
        ": missing calibration key 'Tr_imu_to_velo'"},
       {"rect", replace(kCalib, "R0_rect: 1 0 0 0 1 0 0 0 1", "R0_rect: 2 0 0 0 1 0 0 0 1"),
-       ":5: R0_rect is not a rotation (R^T R differs from I by 3)"},
+       ":5: R0_rect is not a rotation (not orthonormal to 1e-5, or a reflection)"},
       {"mirror", replace(kCalib, "R0_rect: 1 0 0 0 1 0 0 0 1", "R0_rect: -1 0 0 0 1 0 0 0 1"),
-       ":5: R0_rect is not a rotation (R^T R differs from I by 0)"},
+       ":5: R0_rect is not a rotation (not orthonormal to 1e-5, or a reflection)"},
       {"velo", replace(kCalib, "Tr_velo_to_cam: 0 -1 0", "Tr_velo_to_cam: 0 -1 74445"),
-       ":6: Tr_velo_to_cam's left 3 x 3 block is not a rotation (R^T R differs from I by "
-       "5.54e+09)"},
+       ":6: Tr_velo_to_cam's left 3 x 3 block is not a rotation (not orthonormal to 1e-5, or a "
+       "reflection)"},
       // Found by the fuzzer: finite values whose product overflows to infinity.
       {"huge",
        replace(replace(kCalib, "R0_rect: 1 0 0 0 1 0 0 0 1",

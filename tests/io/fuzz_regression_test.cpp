@@ -123,8 +123,9 @@ TEST(FuzzRegression, KittiLabelCampaignTimeoutInputFailsClearly) {
 // must now be rotations and the transform finite.
 TEST(FuzzRegression, KittiObjectCalibWithAnOverflowingTransformIsRefused) {
   const auto path = Finding("kitti_object_calib_overflowing_transform.txt");
-  EXPECT_EQ(RuntimeErrorOf([&] { (void)ReadKittiObjectCalib(path); }),
-            path.string() + ":5: R0_rect is not a rotation (R^T R differs from I by 9.83e+17)");
+  EXPECT_EQ(
+      RuntimeErrorOf([&] { (void)ReadKittiObjectCalib(path); }),
+      path.string() + ":5: R0_rect is not a rotation (not orthonormal to 1e-5, or a reflection)");
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <Eigen/LU>
 #include <string>
 
+#include "lidarclust/io/rotation.hpp"
+
 namespace lidarclust::fusion {
 namespace {
 
@@ -74,8 +76,7 @@ void CameraModel::Validate() const {
     Invalid("T_cam_lidar: the last row must be [0 0 0 1]");
   }
   const Eigen::Matrix3d R = T_cam_lidar.topLeftCorner<3, 3>();
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-5 ||
-      R.determinant() < 0.0) {
+  if (!io::IsRotation(R)) {
     Invalid("T_cam_lidar: the rotation block is not a rotation");
   }
   if (P) {

@@ -15,6 +15,7 @@
 #include <Eigen/LU>
 
 #include "lidarclust/io/atomic_file.hpp"
+#include "lidarclust/io/rotation.hpp"
 
 namespace lidarclust::io {
 namespace {
@@ -91,9 +92,7 @@ void CheckRigidTransform(const Reader& reader, const YAML::Node& node, const Eig
     reader.Fail(node, "T_cam_lidar: the last row must be [0, 0, 0, 1]");
   }
   const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
-  // KITTI's matrices carry 7 significant digits: orthonormal to about 1e-7.
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-5 ||
-      R.determinant() < 0.0) {
+  if (!IsRotation(R)) {
     reader.Fail(node, "T_cam_lidar: the top-left 3x3 block is not a rotation");
   }
 }

@@ -1,9 +1,9 @@
 #include "lidarclust/io/kitti_object.hpp"
 
 #include <fmt/core.h>
-#include <Eigen/LU>
 
 #include "lidarclust/io/atomic_file.hpp"
+#include "lidarclust/io/rotation.hpp"
 
 #include <algorithm>
 #include <array>
@@ -128,11 +128,10 @@ KittiObjectCalib ParseKittiObjectCalib(std::string_view text, const std::filesys
   // carry 7 significant digits: orthonormal to about 1e-7), or every projection is wrong
   // (or, for huge finite values, infinite).
   const auto check_rotation = [&](std::string_view name, const Eigen::Matrix3d& R) {
-    const double error = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-    if (!(error <= 1e-5) || R.determinant() < 0.0) {
+    if (!IsRotation(R)) {
       Fail(path, seen_at_line.at(name),
-           fmt::format("{}{} is not a rotation (R^T R differs from I by {:.3g})", name,
-                       name == "R0_rect" ? "" : "'s left 3 x 3 block", error));
+           fmt::format("{}{} is not a rotation (not orthonormal to 1e-5, or a reflection)", name,
+                       name == "R0_rect" ? "" : "'s left 3 x 3 block"));
     }
   };
   check_rotation("R0_rect", calib.R0_rect);
