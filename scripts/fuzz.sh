@@ -52,8 +52,11 @@ run_target() {
   if [ -n "$dict" ]; then args+=("-dict=$root/$dict"); fi
   local findings="$root/$build/findings/$t"
   mkdir -p "$findings"
-  "$root/$build/fuzz/${t}_fuzz" -timeout=1 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$findings/" "${args[@]}" "$@" >"$log" 2>&1
+  # ASan never hands freed memory back to the kernel: its madvise calls stalled for over a
+  # second on a loaded machine and were reported as timeouts (findings 8 and 11).
+  ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_release_to_os_interval_ms=-1" \
+    "$root/$build/fuzz/${t}_fuzz" -timeout=1 -rss_limit_mb=2048 \
+      -print_final_stats=1 -artifact_prefix="$findings/" "${args[@]}" "$@" >"$log" 2>&1
 }
 
 case $mode in
