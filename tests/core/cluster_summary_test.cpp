@@ -158,5 +158,56 @@ TEST(SummarizeClusters, KnownBoxAndEdgeCases) {
   EXPECT_THROW((void)SummarizeClusters(cloud, labels), std::invalid_argument);
 }
 
+void ExpectSameInfo(const ClusterInfo& a, const ClusterInfo& b) {
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.num_points, b.num_points);
+  EXPECT_EQ(a.centroid_m, b.centroid_m);
+  EXPECT_EQ(a.aabb.min_m, b.aabb.min_m);
+  EXPECT_EQ(a.aabb.max_m, b.aabb.max_m);
+  EXPECT_EQ(a.obb.center_m, b.obb.center_m);
+  EXPECT_EQ(a.obb.size_m, b.obb.size_m);
+  EXPECT_EQ(a.obb.yaw_rad, b.obb.yaw_rad);
+  EXPECT_EQ(a.distance_m, b.distance_m);
+}
+
+TEST(RelabelAndSummarize, SameAsTheTwoCallsOnARealScan) {
+  const PointCloud cloud = testing::LoadKittiObjectFrame("000008");
+  // Unstable ids with gaps: the 3 m voxels' own numbering, every seventh voxel left out.
+  const Indices all = AllIndices(cloud.size());
+  const VoxelGrid grid = VoxelDownsample(cloud, all, VoxelGridParams{3.0F});
+  Labels ids(grid.centroids.size());
+  for (std::size_t v = 0; v < ids.size(); ++v) {
+    ids[v] = v % 7 == 3 ? kGround : static_cast<std::int32_t>(3 * v);
+  }
+  const Labels labels = LabelsFromVoxels(grid, ids, all, cloud.size());
+  const Labels stable = RelabelStable(cloud, labels);
+  const std::vector<ClusterInfo> expected = SummarizeClusters(cloud, stable);
+  for (const int threads : {1, 2}) {
+    const parallel::ThreadLimit limit(threads);
+    const StableClusters both = RelabelAndSummarize(cloud, labels);
+    ASSERT_EQ(both.labels, stable);
+    ASSERT_EQ(both.clusters.size(), expected.size());
+    ASSERT_GT(expected.size(), 100U);
+    for (std::size_t k = 0; k < expected.size(); ++k) ExpectSameInfo(both.clusters[k], expected[k]);
+  }
+}
+
+TEST(RelabelAndSummarize, EmptyAndBadInputs) {
+  PointCloud cloud;
+  const StableClusters none = RelabelAndSummarize(cloud, {});
+  EXPECT_TRUE(none.labels.empty());
+  EXPECT_TRUE(none.clusters.empty());
+  cloud.points = {{0, 0, 0}, {1, 1, 1}, {2, 0, 0}};
+  const StableClusters one = RelabelAndSummarize(cloud, {2, kGround, 2});
+  EXPECT_EQ(one.labels, (Labels{0, kGround, 0}));
+  ASSERT_EQ(one.clusters.size(), 1U);
+  EXPECT_EQ(one.clusters[0].num_points, 2U);
+  EXPECT_EQ(one.clusters[0].centroid_m, Point3f(1, 0, 0));
+  EXPECT_THROW((void)RelabelAndSummarize(cloud, {0}), std::invalid_argument);
+  EXPECT_THROW((void)RelabelAndSummarize(cloud, {0, 5, 0}), std::invalid_argument);
+  cloud.points[0].x() = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW((void)RelabelAndSummarize(cloud, {0, 0, 0}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace lidarclust

@@ -45,19 +45,25 @@ Eigen::Vector3d Centroid(const PointCloud& cloud, const ClusterMembers& groups, 
   return sum / static_cast<double>(groups.Count(id));
 }
 
-}  // namespace
+// The stable order of the clusters: the old id of each new id, and the centroid of each old id.
+struct Ranking {
+  std::vector<std::size_t> old_id;
+  std::vector<Eigen::Vector3d> centroid;
+};
 
-Labels RelabelStable(const PointCloud& cloud, const Labels& labels) {
-  const std::size_t num_ids = detail::CheckLabels(cloud, labels, "RelabelStable");
-  const ClusterMembers groups = GroupByCluster(labels, num_ids);
+Ranking Rank(const PointCloud& cloud, const ClusterMembers& groups, std::size_t num_ids) {
   struct Order {
     std::size_t count;
     Eigen::Vector3d centroid;
     std::size_t old_id;
   };
+  Ranking ranking;
+  ranking.centroid.assign(num_ids, Eigen::Vector3d::Zero());
   std::vector<Order> order;
   for (std::size_t id = 0; id < num_ids; ++id) {
-    if (groups.Count(id) > 0) order.push_back({groups.Count(id), Centroid(cloud, groups, id), id});
+    if (groups.Count(id) == 0) continue;
+    ranking.centroid[id] = Centroid(cloud, groups, id);
+    order.push_back({groups.Count(id), ranking.centroid[id], id});
   }
   std::sort(order.begin(), order.end(), [](const Order& a, const Order& b) {
     if (a.count != b.count) return a.count > b.count;
@@ -66,15 +72,52 @@ Labels RelabelStable(const PointCloud& cloud, const Labels& labels) {
     }
     return a.old_id < b.old_id;
   });
+  ranking.old_id.reserve(order.size());
+  for (const Order& o : order) ranking.old_id.push_back(o.old_id);
+  return ranking;
+}
+
+Labels Renumber(const Labels& labels, const Ranking& ranking, std::size_t num_ids) {
   std::vector<std::int32_t> new_id(num_ids, kUnassigned);
-  for (std::size_t rank = 0; rank < order.size(); ++rank) {
-    new_id[order[rank].old_id] = static_cast<std::int32_t>(rank);
+  for (std::size_t rank = 0; rank < ranking.old_id.size(); ++rank) {
+    new_id[ranking.old_id[rank]] = static_cast<std::int32_t>(rank);
   }
   Labels out(labels);
   for (auto& label : out) {
     if (label >= 0) label = new_id[static_cast<std::size_t>(label)];
   }
   return out;
+}
+
+// The summary of the cluster of `id` made of the points of group `group`, about `centroid`.
+ClusterInfo Summarize(const PointCloud& cloud, const ClusterMembers& groups, std::size_t group,
+                      std::size_t id, const Eigen::Vector3d& centroid) {
+  ClusterInfo info;
+  info.id = static_cast<std::int32_t>(id);
+  info.num_points = groups.Count(group);
+  std::vector<Point3f> points;
+  points.reserve(info.num_points);
+  for (std::size_t k = groups.offset[group]; k < groups.offset[group + 1]; ++k) {
+    points.push_back(cloud.points[groups.members[k]]);
+  }
+  info.centroid_m = centroid.cast<float>();
+  info.distance_m = static_cast<float>(centroid.norm());
+  info.aabb.min_m = points.front();
+  info.aabb.max_m = points.front();
+  for (const Point3f& p : points) {
+    info.aabb.min_m = info.aabb.min_m.cwiseMin(p);
+    info.aabb.max_m = info.aabb.max_m.cwiseMax(p);
+  }
+  info.obb = FitOrientedBox(points);
+  return info;
+}
+
+}  // namespace
+
+Labels RelabelStable(const PointCloud& cloud, const Labels& labels) {
+  const std::size_t num_ids = detail::CheckLabels(cloud, labels, "RelabelStable");
+  const ClusterMembers groups = GroupByCluster(labels, num_ids);
+  return Renumber(labels, Rank(cloud, groups, num_ids), num_ids);
 }
 
 std::vector<ClusterInfo> SummarizeClusters(const PointCloud& cloud, const Labels& labels) {
@@ -90,26 +133,25 @@ std::vector<ClusterInfo> SummarizeClusters(const PointCloud& cloud, const Labels
   std::vector<ClusterInfo> infos(num_ids);
   // One task per cluster, each writing only its own entry: independent of the thread count.
   parallel::ParallelForEach(0, num_ids, [&](std::size_t id) {
-    ClusterInfo& info = infos[id];
-    info.id = static_cast<std::int32_t>(id);
-    info.num_points = groups.Count(id);
-    std::vector<Point3f> points;
-    points.reserve(info.num_points);
-    for (std::size_t k = groups.offset[id]; k < groups.offset[id + 1]; ++k) {
-      points.push_back(cloud.points[groups.members[k]]);
-    }
-    const Eigen::Vector3d centroid = Centroid(cloud, groups, id);
-    info.centroid_m = centroid.cast<float>();
-    info.distance_m = static_cast<float>(centroid.norm());
-    info.aabb.min_m = points.front();
-    info.aabb.max_m = points.front();
-    for (const Point3f& p : points) {
-      info.aabb.min_m = info.aabb.min_m.cwiseMin(p);
-      info.aabb.max_m = info.aabb.max_m.cwiseMax(p);
-    }
-    info.obb = FitOrientedBox(points);
+    infos[id] = Summarize(cloud, groups, id, id, Centroid(cloud, groups, id));
   });
   return infos;
+}
+
+StableClusters RelabelAndSummarize(const PointCloud& cloud, const Labels& labels) {
+  const std::size_t num_ids = detail::CheckLabels(cloud, labels, "RelabelStable");
+  const ClusterMembers groups = GroupByCluster(labels, num_ids);
+  const Ranking ranking = Rank(cloud, groups, num_ids);
+  StableClusters out;
+  out.labels = Renumber(labels, ranking, num_ids);
+  // The points of new id r are those of old id ranking.old_id[r], in the same (cloud) order,
+  // so the centroids and boxes are those SummarizeClusters computes from out.labels.
+  out.clusters.resize(ranking.old_id.size());
+  parallel::ParallelForEach(0, out.clusters.size(), [&](std::size_t id) {
+    const std::size_t group = ranking.old_id[id];
+    out.clusters[id] = Summarize(cloud, groups, group, id, ranking.centroid[group]);
+  });
+  return out;
 }
 
 }  // namespace lidarclust

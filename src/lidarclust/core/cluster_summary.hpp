@@ -49,4 +49,17 @@ struct ClusterInfo {
 [[nodiscard]] std::vector<ClusterInfo> SummarizeClusters(const PointCloud& cloud,
                                                          const Labels& labels);
 
+/// Stable labels and the summaries of their clusters.
+struct StableClusters {
+  /// RelabelStable(cloud, labels).
+  Labels labels;
+  /// SummarizeClusters(cloud, RelabelStable(cloud, labels)).
+  std::vector<ClusterInfo> clusters;
+};
+
+/// RelabelStable, then SummarizeClusters of its labels, with the points grouped and the
+/// centroids summed once (the same labels and summaries as the two calls). Throws
+/// std::invalid_argument as RelabelStable.
+[[nodiscard]] StableClusters RelabelAndSummarize(const PointCloud& cloud, const Labels& labels);
+
 }  // namespace lidarclust

@@ -155,8 +155,9 @@ PipelineResult RunPipeline(const PointCloud& cloud, const PipelineConfig& config
 
   Labels labels = config.voxel_enabled ? LabelsFromVoxels(grid, work_labels, roi, cloud.size())
                                        : std::move(work_labels);
-  result.labels = RelabelStable(cloud, labels);
-  result.clusters = SummarizeClusters(cloud, result.labels);
+  StableClusters stable = RelabelAndSummarize(cloud, labels);
+  result.labels = std::move(stable.labels);
+  result.clusters = std::move(stable.clusters);
   for (const auto label : result.labels) result.ground_points += label == kGround ? 1 : 0;
   clock.Lap("boxes", result.clusters.size());
 
