@@ -7,6 +7,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -86,13 +87,20 @@ int main(int argc, char** argv) {
   for (int f = first; f <= last; ++f) {
     const auto path = data / "velodyne" / fmt::format("{:06d}.bin", f);
     if (!std::filesystem::exists(path)) continue;
-    const auto t0 = std::chrono::steady_clock::now();
+    // Warm loads, like the pipeline's stages: one untimed load brings the file into the page
+    // cache, then `repeats` timed ones (a cold first read times the disk, not the reader).
     auto loaded = lidarclust::io::ReadKittiBin(path);
-    load_ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    for (int r = 0; r < repeats; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      loaded = lidarclust::io::ReadKittiBin(path);
+      load_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
     scans.push_back(std::move(loaded.cloud));
   }
-  fmt::print("{} scans from {}, preset {}, {} repeats\n\n", scans.size(), data.string(), preset,
+  fmt::print("{} scans from {}, preset {}, {} repeats\n", scans.size(), data.string(), preset,
+             repeats);
+  fmt::print("load: {} warm loads of each scan (after one untimed load), as the stages\n\n",
              repeats);
   nlohmann::json report = {{"preset", preset},
                            {"frames", scans.size()},
