@@ -67,6 +67,19 @@ TEST(KittiBin, RealScanHasTheExpectedPointCount) {
   EXPECT_EQ(loaded.dropped_non_finite, 0U);
 }
 
+TEST(KittiBin, FileBytesAreTheFile) {
+  const auto path = testing::SharedDataDir() / "kitti_object/velodyne/000008.bin";
+  const FileBytes bytes = ReadWholeFileBytes(path);
+  EXPECT_EQ(bytes.size, std::filesystem::file_size(path));
+  EXPECT_EQ(bytes.View(), ReadWholeFile(path));
+  const auto empty = TempPath("empty.bin");
+  WriteTextAtomically(empty, "");
+  EXPECT_EQ(ReadWholeFileBytes(empty).size, 0U);
+  EXPECT_EQ(ReadKittiBin(empty).cloud.size(), 0U);
+  std::filesystem::remove(empty);
+  EXPECT_THROW((void)ReadWholeFileBytes("/nonexistent/x.bin"), std::runtime_error);
+}
+
 TEST(KittiBin, MissingFileNamesThePath) {
   EXPECT_THROW((void)ReadKittiBin("/nonexistent/x.bin"), std::runtime_error);
 }

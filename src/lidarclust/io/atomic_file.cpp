@@ -49,6 +49,21 @@ std::string ReadWholeFile(const std::filesystem::path& path) {
   return bytes;
 }
 
+FileBytes ReadWholeFileBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw std::runtime_error(path.string() + ": cannot tell the file size");
+  FileBytes bytes;
+  bytes.size = static_cast<std::size_t>(size);
+  if (bytes.size == 0) return bytes;
+  bytes.data = std::make_unique_for_overwrite<char[]>(bytes.size);
+  in.seekg(0);
+  in.read(bytes.data.get(), size);
+  if (in.gcount() != size) throw std::runtime_error(path.string() + ": read failed");
+  return bytes;
+}
+
 std::string ReadFilePrefix(const std::filesystem::path& path, std::size_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");

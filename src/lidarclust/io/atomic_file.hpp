@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -21,6 +22,21 @@ void WriteTextAtomically(const std::filesystem::path& path, std::string_view con
 
 /// Reads a whole file into a string; throws std::runtime_error naming the path if unreadable.
 [[nodiscard]] std::string ReadWholeFile(const std::filesystem::path& path);
+
+/// A file's bytes in a buffer that was not zero-filled first.
+struct FileBytes {
+  /// The bytes (null for an empty file).
+  std::unique_ptr<char[]> data;
+  /// Number of bytes.
+  std::size_t size = 0;
+
+  /// The bytes as a view.
+  [[nodiscard]] std::string_view View() const { return {data.get(), size}; }
+};
+
+/// Reads a whole file as ReadWholeFile does, into storage written only by the read (zero-filling
+/// a string first was a fifth of the instructions of loading a KITTI scan).
+[[nodiscard]] FileBytes ReadWholeFileBytes(const std::filesystem::path& path);
 
 /// Reads the first `max_bytes` bytes of a file (fewer if it is shorter), to tell its format;
 /// throws std::runtime_error naming the path if unreadable.

@@ -10,7 +10,7 @@
 namespace lidarclust::io {
 
 LoadedCloud ReadKittiBin(const std::filesystem::path& path) {
-  return ParseKittiBin(ReadWholeFile(path), path);
+  return ParseKittiBin(ReadWholeFileBytes(path).View(), path);
 }
 
 LoadedCloud ParseKittiBin(std::string_view bytes, const std::filesystem::path& path) {
