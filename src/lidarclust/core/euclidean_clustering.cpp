@@ -158,15 +158,31 @@ void LinkGrowing(const PointCloud& cloud, const Indices& subset, const Euclidean
   }
   const double t0 = params.tolerance_m;
   const double growth = params.tolerance_growth_per_m;
-  Indices band;
+  struct Band {
+    double low;
+    double t_low;
+    double grid_end;
+    Indices points;  // of the subset, in subset order
+  };
+  std::vector<Band> bands;
   for (double low = 0.0; low <= max_range_m;) {
     const double t_low = t0 + growth * low;
     const double high = low + (kBandRatio - 1.0) * t_low / growth;
-    const double grid_end = (high + t0 + growth * high) * (1.0 + kSlack);
-    band.clear();
-    for (std::size_t k = 0; k < subset.size(); ++k) {
-      if (range_m[k] >= low && range_m[k] < grid_end) band.push_back(subset[k]);
+    bands.push_back({low, t_low, (high + t0 + growth * high) * (1.0 + kSlack), {}});
+    low = high;
+  }
+  // Every band's points in one pass: the bands' low edges increase, so the bands of a point
+  // end at the first whose low edge is above its range (most points are near, in the first).
+  for (std::size_t k = 0; k < subset.size(); ++k) {
+    for (Band& band : bands) {
+      if (range_m[k] >= band.grid_end) continue;
+      if (!(range_m[k] >= band.low)) break;
+      band.points.push_back(subset[k]);
     }
+  }
+  for (Band& band_points : bands) {
+    const double t_low = band_points.t_low;
+    const Indices band = std::move(band_points.points);
     const double side = t_low / std::sqrt(3.0) * (1.0 - kSlack);
     const CellGrid grid = detail::BuildCellGrid(cloud, band, side, "tolerance_m");
     ConcurrentUnionFind cells(grid.CellCount());
@@ -177,7 +193,6 @@ void LinkGrowing(const PointCloud& cloud, const Indices& subset, const Euclidean
         points.Unite(grid.cloud_index[j], root_point);
       }
     }
-    low = high;
   }
 }
 
