@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -12,11 +13,37 @@ namespace lidarclust {
 namespace {
 
 // The documented rule written out by brute force: the nearest clustered point (ties: smaller
-// index) closer than the radius, judged on the labels as given.
-Labels Oracle(const PointCloud& cloud, const Labels& labels, float radius_m) {
+// index) closer than the radius, judged on the labels as given; the raised radius for a ground
+// point at least raised_height_m above the lowest ground point of the 3 x 3 squares around its
+// own (squares of side max(1 m, 1.01 x the larger radius) from the smallest ground x and y).
+Labels Oracle(const PointCloud& cloud, const Labels& labels, const GroundRemnantParams& params) {
   Labels out = labels;
+  const float search = std::max(params.radius_m, params.raised_radius_m);
+  const double side = std::max(1.0, 1.01 * static_cast<double>(search));
+  double low[2] = {std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::infinity()};
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     if (labels[i] != kGround || !cloud.points[i].allFinite()) continue;
+    for (int a = 0; a < 2; ++a) low[a] = std::min(low[a], static_cast<double>(cloud.points[i][a]));
+  }
+  const auto square = [&](const Point3f& p, int a) {
+    return static_cast<std::int64_t>(std::floor((static_cast<double>(p[a]) - low[a]) / side));
+  };
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (labels[i] != kGround || !cloud.points[i].allFinite()) continue;
+    float lowest = std::numeric_limits<float>::infinity();
+    for (std::size_t j = 0; j < cloud.size(); ++j) {
+      if (labels[j] != kGround || !cloud.points[j].allFinite()) continue;
+      if (std::abs(square(cloud.points[j], 0) - square(cloud.points[i], 0)) <= 1 &&
+          std::abs(square(cloud.points[j], 1) - square(cloud.points[i], 1)) <= 1) {
+        lowest = std::min(lowest, cloud.points[j].z());
+      }
+    }
+    const Point3f& p = cloud.points[i];
+    const bool raised =
+        params.raised_radius_m > 0.0F && p.z() - lowest >= params.raised_height_m &&
+        p.x() * p.x() + p.y() * p.y() >= params.raised_min_range_m * params.raised_min_range_m;
+    const float radius_m = raised ? params.raised_radius_m : params.radius_m;
     float best_sq = std::numeric_limits<float>::infinity();
     std::int32_t best = kGround;
     for (std::size_t j = 0; j < cloud.size(); ++j) {
@@ -46,14 +73,34 @@ TEST(GroundRemnants, MatchesBruteForceOnRandomLabelledClouds) {
     }
     cloud.points[7] = Point3f(std::nanf(""), 0.0F, 0.0F);
     labels[7] = kGround;
-    const Labels expected = Oracle(cloud, labels, 0.3F);
-    Labels got = labels;
-    AttachGroundRemnants(cloud, GroundRemnantParams{0.3F}, got);
-    EXPECT_EQ(got, expected) << "seed " << seed;
-    int changed = 0;
-    for (std::size_t i = 0; i < got.size(); ++i) changed += got[i] != labels[i] ? 1 : 0;
-    EXPECT_GT(changed, 50) << "seed " << seed;
-    EXPECT_EQ(got[7], kGround);
+    const GroundRemnantParams plain{.radius_m = 0.3F};
+    const GroundRemnantParams raised{.radius_m = 0.3F,
+                                     .raised_radius_m = 0.45F,
+                                     .raised_height_m = 0.9F,
+                                     .raised_min_range_m = 2.0F};
+    for (const GroundRemnantParams& params : {plain, raised}) {
+      const Labels expected = Oracle(cloud, labels, params);
+      Labels got = labels;
+      AttachGroundRemnants(cloud, params, got);
+      EXPECT_EQ(got, expected) << "seed " << seed;
+      int changed = 0;
+      for (std::size_t i = 0; i < got.size(); ++i) changed += got[i] != labels[i] ? 1 : 0;
+      EXPECT_GT(changed, 50) << "seed " << seed;
+      EXPECT_EQ(got[7], kGround);
+    }
+    // The raised radius reaches points the plain one does not (and only those above the band).
+    Labels with_plain = labels;
+    Labels with_raised = labels;
+    AttachGroundRemnants(cloud, plain, with_plain);
+    AttachGroundRemnants(cloud, raised, with_raised);
+    int only_raised = 0;
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      if (with_plain[i] != with_raised[i]) {
+        ++only_raised;
+        EXPECT_EQ(with_plain[i], kGround);
+      }
+    }
+    EXPECT_GT(only_raised, 5) << "seed " << seed;
   }
 }
 
@@ -80,6 +127,60 @@ TEST(GroundRemnants, TyreBandJoinsTheCarAndTheRoadStaysGround) {
   }
 }
 
+TEST(GroundRemnants, RaisedRadiusTakesAFarCarsSillButNotTheRoadUnderIt) {
+  // A far car: its lowest clustered ring 0.45 m above the road, the ring below it (a sill,
+  // 0.2 m above the road, 0.25 m lower) in the ground band, and the road at 0.3 m below the
+  // sill. The plain radius (0.2 m) reaches neither; the raised one (0.35 m) takes the sill,
+  // which stands 0.2 m above the lowest ground around it, and not the road.
+  PointCloud cloud;
+  Labels labels;
+  for (float y = 0.0F; y <= 4.0F; y += 0.1F) {
+    cloud.points.emplace_back(30.0F, y, -1.73F + 0.45F);  // clustered
+    labels.push_back(0);
+    cloud.points.emplace_back(30.0F, y, -1.73F + 0.2F);  // sill, in the ground band
+    labels.push_back(kGround);
+    for (float x = 29.0F; x <= 31.0F; x += 0.25F) {  // road, 0.3 m or more away
+      cloud.points.emplace_back(x, y, -1.73F);
+      labels.push_back(kGround);
+    }
+  }
+  Labels plain = labels;
+  AttachGroundRemnants(cloud, GroundRemnantParams{}, plain);
+  EXPECT_EQ(plain, labels);
+  Labels raised = labels;
+  AttachGroundRemnants(
+      cloud,
+      GroundRemnantParams{.radius_m = 0.2F, .raised_radius_m = 0.35F, .raised_height_m = 0.12F},
+      raised);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const float height = cloud.points[i].z() + 1.73F;
+    const std::int32_t expected = height > 0.1F ? 0 : kGround;
+    EXPECT_EQ(raised[i], expected) << cloud.points[i].transpose();
+  }
+}
+
+TEST(GroundRemnants, RaisedRadiusOnlyBeyondItsMinimumRange) {
+  // The sill scene of the test above at 5 m: nearer than raised_min_range_m (10 m), the sill
+  // keeps the plain radius and stays ground.
+  PointCloud cloud;
+  Labels labels;
+  for (float y = 0.0F; y <= 2.0F; y += 0.1F) {
+    cloud.points.emplace_back(5.0F, y, -1.73F + 0.45F);
+    labels.push_back(0);
+    cloud.points.emplace_back(5.0F, y, -1.73F + 0.2F);
+    labels.push_back(kGround);
+    cloud.points.emplace_back(4.0F, y, -1.73F);
+    labels.push_back(kGround);
+  }
+  Labels got = labels;
+  AttachGroundRemnants(cloud, GroundRemnantParams{.raised_radius_m = 0.35F}, got);
+  EXPECT_EQ(got, labels);
+  Labels anywhere = labels;
+  AttachGroundRemnants(
+      cloud, GroundRemnantParams{.raised_radius_m = 0.35F, .raised_min_range_m = 0.0F}, anywhere);
+  EXPECT_NE(anywhere, labels);
+}
+
 TEST(GroundRemnants, NoClustersOrBadInput) {
   PointCloud cloud;
   cloud.points = {Point3f(0, 0, 0), Point3f(0.1F, 0, 0)};
@@ -91,6 +192,13 @@ TEST(GroundRemnants, NoClustersOrBadInput) {
                std::invalid_argument);
   EXPECT_THROW(AttachGroundRemnants(cloud, GroundRemnantParams{-1.0F}, labels),
                std::invalid_argument);
+  EXPECT_THROW(AttachGroundRemnants(
+                   cloud, GroundRemnantParams{.radius_m = 0.3F, .raised_radius_m = 0.2F}, labels),
+               std::invalid_argument);
+  EXPECT_THROW(
+      AttachGroundRemnants(
+          cloud, GroundRemnantParams{.raised_radius_m = 0.4F, .raised_height_m = -1.0F}, labels),
+      std::invalid_argument);
   PointCloud empty;
   Labels none;
   AttachGroundRemnants(empty, GroundRemnantParams{}, none);

@@ -14,8 +14,8 @@
 namespace lidarclust {
 namespace {
 
-// Side of a coarse occupancy cell, 2^kCoarseBits columns (>= 2 columns, so that 3 x 3 columns
-// span at most 2 x 2 of them).
+// Side of a coarse occupancy cell, 2^kCoarseBits columns (>= 4 columns, so that the 5 x 5
+// columns of the raised search span at most 2 x 2 of them).
 constexpr int kCoarseBits = 2;
 
 // floor(v) as an integer, without a libm call (SSE2 has no rounding instruction); |v| < 2^62.
@@ -65,6 +65,17 @@ void GroundRemnantParams::Validate() const {
   if (!(radius_m > 0.0F) || !std::isfinite(radius_m)) {
     throw std::invalid_argument("radius_m: must be a finite distance > 0 m");
   }
+  if (!std::isfinite(raised_radius_m) ||
+      (raised_radius_m != 0.0F && !(raised_radius_m >= radius_m))) {
+    throw std::invalid_argument(
+        "raised_radius_m: must be 0 (off) or a finite distance >= radius_m");
+  }
+  if (!(raised_height_m >= 0.0F) || !std::isfinite(raised_height_m)) {
+    throw std::invalid_argument("raised_height_m: must be a finite height >= 0 m");
+  }
+  if (!(raised_min_range_m >= 0.0F) || !std::isfinite(raised_min_range_m)) {
+    throw std::invalid_argument("raised_min_range_m: must be a finite distance >= 0 m");
+  }
 }
 
 void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& params,
@@ -89,7 +100,8 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   // closer than the radius to a ground point only when it lies less than the radius above the
   // highest ground point of the 3 x 3 squares around its own. Only those few (tyres, sills, low
   // bumpers; not the bodies and walls above them) are searched.
-  const double map_side = std::max(1.0, 1.01 * static_cast<double>(params.radius_m));
+  const float search_radius = std::max(params.radius_m, params.raised_radius_m);
+  const double map_side = std::max(1.0, 1.01 * static_cast<double>(search_radius));
   double low[2] = {std::numeric_limits<double>::infinity(),
                    std::numeric_limits<double>::infinity()};
   double high[2] = {-low[0], -low[1]};
@@ -117,18 +129,23 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   // top3: the highest ground point of the 3 x 3 squares around each square of the bordered map.
   // Each ground point's square is kept for the search below.
   std::vector<float> top3;
+  std::vector<float> negated_bottom3;  // minus the lowest ground point of the 3 x 3 squares
   std::vector<std::uint32_t> ground_square(mapped ? ground.size() : 0);
   const std::int64_t rows = mx + 2;
   if (mapped) {
     std::vector<float> top(static_cast<std::size_t>(rows * stride),
                            -std::numeric_limits<float>::infinity());
+    std::vector<float> negated_bottom(params.raised_radius_m > 0.0F ? top.size() : 0,
+                                      -std::numeric_limits<float>::infinity());
     for (std::size_t g = 0; g < ground.size(); ++g) {
       const Point3f& p = cloud.points[ground[g]];
       const std::size_t s = map_index(square(p, 0), square(p, 1));
       ground_square[g] = static_cast<std::uint32_t>(s);
       top[s] = std::max(top[s], p.z());
+      if (!negated_bottom.empty()) negated_bottom[s] = std::max(negated_bottom[s], -p.z());
     }
     top3 = Dilate3x3(top, rows, stride);
+    if (!negated_bottom.empty()) negated_bottom3 = Dilate3x3(negated_bottom, rows, stride);
   }
   // Squares holding a clustered point low enough to be searched.
   std::vector<std::uint8_t> has_clustered(mapped ? static_cast<std::size_t>(rows * stride) : 0, 0);
@@ -138,7 +155,7 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     const std::int64_t sy = square(q, 1);
     if (sx < -1 || sy < -1 || sx > mx || sy > my) return false;  // no ground square within one
     // The slack covers the float rounding of the distance test below.
-    if (!(q.z() < top3[map_index(sx, sy)] + params.radius_m + kHeightSlackM)) return false;
+    if (!(q.z() < top3[map_index(sx, sy)] + search_radius + kHeightSlackM)) return false;
     has_clustered[map_index(sx, sy)] = 1;
     return true;
   };
@@ -147,9 +164,12 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     if (labels[i] >= 0 && finite(i) && low_enough(cloud.points[i])) clustered.push_back(i);
   }
   if (clustered.empty()) return;
-  // Cells of side radius: every clustered point closer than it lies in the 3 x 3 x 3 cells
-  // around the ground point's cell.
-  const double side = params.radius_m * (1.0 + 1e-6);  // a hair over: rounding never hides one
+  // Cells of side radius (or half the raised radius, when that is larger): every clustered point
+  // closer than radius_m lies in the 3 x 3 x 3 cells around the ground point's cell, and every
+  // one closer than raised_radius_m in the 5 x 5 x 5 cells (3 x 3 x 3 when it fits in one cell).
+  // A hair over the radius, so that rounding never hides a point.
+  const double side = std::max(params.radius_m, 0.5F * params.raised_radius_m) * (1.0 + 1e-6);
+  const int raised_reach = static_cast<double>(params.raised_radius_m) > side ? 2 : 1;
   const detail::CellGrid grid = detail::BuildCellGrid(cloud, clustered, side, "radius_m");
   if (grid.CellCount() == 0) return;
   // Coarse cells of 2^kCoarseBits x 2^kCoarseBits columns, marked where any column is occupied:
@@ -168,13 +188,15 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
           1;
     }
   }
-  const auto near_occupied = [&](std::int64_t cx, std::int64_t cy) {
+  const auto near_occupied = [&](std::int64_t cx, std::int64_t cy, int reach) {
     if (!coarse) return true;
-    // The 3 x 3 columns around (cx, cy), clipped to the grid, lie in the coarse cells of its
-    // corners (at most 2 x 2).
-    if (cx + 1 < 0 || cy + 1 < 0 || cx - 1 >= nx || cy - 1 >= ny) return false;
-    for (const std::int64_t x : {std::max<std::int64_t>(cx - 1, 0), std::min(cx + 1, nx - 1)}) {
-      for (const std::int64_t y : {std::max<std::int64_t>(cy - 1, 0), std::min(cy + 1, ny - 1)}) {
+    // The (2 reach + 1)^2 columns around (cx, cy), clipped to the grid, lie in the coarse cells
+    // of its corners (at most 2 x 2, as 2 reach + 1 <= 5 columns fit in two coarse cells).
+    if (cx + reach < 0 || cy + reach < 0 || cx - reach >= nx || cy - reach >= ny) return false;
+    for (const std::int64_t x :
+         {std::max<std::int64_t>(cx - reach, 0), std::min(cx + reach, nx - 1)}) {
+      for (const std::int64_t y :
+           {std::max<std::int64_t>(cy - reach, 0), std::min(cy + reach, ny - 1)}) {
         if (occupied[static_cast<std::size_t>((x >> kCoarseBits) * coarse_ny +
                                               (y >> kCoarseBits))] != 0) {
           return true;
@@ -213,7 +235,9 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     }
     return grid.FindColumn(cx, cy);
   };
-  const float radius_sq = params.radius_m * params.radius_m;
+  const float base_radius_sq = params.radius_m * params.radius_m;
+  const float raised_radius_sq = params.raised_radius_m * params.raised_radius_m;
+  const float raised_min_range_sq = params.raised_min_range_m * params.raised_min_range_m;
   const double inverse_side = 1.0 / side;
   // A cell is skipped when a lower bound on its distance, shrunk by these margins, is still
   // above the best squared distance so far: every point in it would then be strictly farther
@@ -231,6 +255,11 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     if (mapped && near_clustered[ground_square[g]] == 0) continue;
     const std::uint32_t i = ground[g];
     const Point3f& p = cloud.points[i];
+    const bool raised = !negated_bottom3.empty() &&
+                        p.z() + negated_bottom3[ground_square[g]] >= params.raised_height_m &&
+                        p.x() * p.x() + p.y() * p.y() >= raised_min_range_sq;
+    const float radius_sq = raised ? raised_radius_sq : base_radius_sq;
+    const int reach = raised ? raised_reach : 1;
     double offset[3];
     std::int64_t cell[3];
     for (int a = 0; a < 3; ++a) {
@@ -240,15 +269,19 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     const std::int64_t cx = cell[0];
     const std::int64_t cy = cell[1];
     const std::int64_t cz = cell[2];
-    if (cz < -1 || cz > grid.extent[2] || !near_occupied(cx, cy)) continue;
-    // gap_sq[a][d + 1]: the squared distance along axis a to the neighbour cells at offset d.
-    double gap_sq[3][3];
+    if (cz < -reach || cz >= grid.extent[2] + reach || !near_occupied(cx, cy, reach)) continue;
+    // gap_sq[a][d + reach]: the squared distance along axis a to the neighbour cells at offset d.
+    double gap_sq[3][5];
     for (int a = 0; a < 3; ++a) {
-      const double below = (offset[a] - static_cast<double>(cell[a])) * side - gap_margin_m;
-      const double above = (static_cast<double>(cell[a] + 1) - offset[a]) * side - gap_margin_m;
-      gap_sq[a][0] = below > 0.0 ? below * below : 0.0;
-      gap_sq[a][1] = 0.0;
-      gap_sq[a][2] = above > 0.0 ? above * above : 0.0;
+      const double below = (offset[a] - static_cast<double>(cell[a])) * side;
+      const double above = (static_cast<double>(cell[a] + 1) - offset[a]) * side;
+      gap_sq[a][reach] = 0.0;
+      for (int d = 1; d <= reach; ++d) {
+        const double b = below + (d - 1) * side - gap_margin_m;
+        const double u = above + (d - 1) * side - gap_margin_m;
+        gap_sq[a][reach - d] = b > 0.0 ? b * b : 0.0;
+        gap_sq[a][reach + d] = u > 0.0 ? u * u : 0.0;
+      }
     }
     float best_sq = std::numeric_limits<float>::infinity();
     std::uint32_t best = std::numeric_limits<std::uint32_t>::max();
@@ -256,18 +289,17 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
       return bound_sq > kMinBoundSq &&
              bound_sq * kBoundShrink > static_cast<double>(std::min(best_sq, radius_sq));
     };
-    // The own column first, so that a near point found there lets the others be skipped.
-    static constexpr std::int64_t kOrder[9][2] = {{0, 0}, {-1, -1}, {-1, 0}, {-1, 1}, {0, -1},
-                                                  {0, 1}, {1, -1},  {1, 0},  {1, 1}};
-    for (const auto& d : kOrder) {
-      const double gap_xy = gap_sq[0][d[0] + 1] + gap_sq[1][d[1] + 1];
-      if (far(gap_xy)) continue;
-      const std::uint32_t k = column(cx + d[0], cy + d[1]);
-      if (k == detail::CellGrid::kNoColumn) continue;
+    // The own column first, so that a near point found there lets the others be skipped (the
+    // result, nearest with ties to the smaller index, does not depend on the order).
+    const auto search_column = [&](std::int64_t dx, std::int64_t dy) {
+      const double gap_xy = gap_sq[0][dx + reach] + gap_sq[1][dy + reach];
+      if (far(gap_xy)) return;
+      const std::uint32_t k = column(cx + dx, cy + dy);
+      if (k == detail::CellGrid::kNoColumn) return;
       for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
-        if (grid.cell_z[c] < cz - 1) continue;
-        if (grid.cell_z[c] > cz + 1) break;
-        if (far(gap_xy + gap_sq[2][grid.cell_z[c] - cz + 1])) continue;
+        if (grid.cell_z[c] < cz - reach) continue;
+        if (grid.cell_z[c] > cz + reach) break;
+        if (far(gap_xy + gap_sq[2][grid.cell_z[c] - cz + reach])) continue;
         for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
           const float ex = grid.x[j] - p.x();
           const float ey = grid.y[j] - p.y();
@@ -279,6 +311,12 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
             best = q;
           }
         }
+      }
+    };
+    search_column(0, 0);
+    for (std::int64_t dx = -reach; dx <= reach; ++dx) {
+      for (std::int64_t dy = -reach; dy <= reach; ++dy) {
+        if (dx != 0 || dy != 0) search_column(dx, dy);
       }
     }
     if (best != std::numeric_limits<std::uint32_t>::max()) attached.emplace_back(i, labels[best]);

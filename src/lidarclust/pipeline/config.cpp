@@ -109,6 +109,9 @@ void Visit(V& v, ClusterOutlierParams& p) {
 template <typename V>
 void Visit(V& v, GroundRemnantParams& p) {
   v("radius_m", p.radius_m);
+  v("raised_radius_m", p.raised_radius_m);
+  v("raised_height_m", p.raised_height_m);
+  v("raised_min_range_m", p.raised_min_range_m);
 }
 template <typename V>
 void Visit(V& v, DensityFilterParams& p) {
@@ -226,7 +229,10 @@ PipelineConfig PresetConfig(std::string_view name) {
     // frames 10-19, SemanticKITTI 00 frames 0-1 and Argoverse): region-wise ground with a
     // 0.15 m plane band, Euclidean clusters whose tolerance grows with range, no height crop,
     // no outlier or density filter (both cut real objects), silhouette on a fixed sample; the
-    // ground points within 0.2 m of a cluster (tyres, sills in the ground band) given back to it.
+    // ground points within 0.2 m of a cluster (tyres, sills in the ground band) given back to it,
+    // and within 0.35 m those 0.12 m or more above the lowest ground around them and 10 m or more
+    // away (a far car's lowest ring, 0.2-0.3 m below its last clustered one; tuned on KITTI 0-9
+    // and SemanticKITTI 000000, checked on the other frames).
     config.ground = GroundMethod::kRegionwise;
     config.regionwise.plane_distance_m = 0.15F;
     config.cluster = ClusterMethod::kEuclidean;
@@ -235,6 +241,9 @@ PipelineConfig PresetConfig(std::string_view name) {
     config.euclidean.tolerance_growth_per_m = 0.015F;
     config.remnants_enabled = true;
     config.remnants.radius_m = 0.2F;
+    config.remnants.raised_radius_m = 0.35F;
+    config.remnants.raised_height_m = 0.12F;
+    config.remnants.raised_min_range_m = 10.0F;
     config.outliers_enabled = false;
     config.density_enabled = false;
     config.validation.silhouette_sample_size = 10000;
