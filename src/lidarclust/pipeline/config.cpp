@@ -114,6 +114,11 @@ void Visit(V& v, GroundRemnantParams& p) {
   v("raised_min_range_m", p.raised_min_range_m);
 }
 template <typename V>
+void Visit(V& v, FragmentAdoptionParams& p) {
+  v("radius_m", p.radius_m);
+  v("radius_growth_per_m", p.radius_growth_per_m);
+}
+template <typename V>
 void Visit(V& v, DensityFilterParams& p) {
   v("drop_percentile", p.drop_percentile);
 }
@@ -141,6 +146,8 @@ void Visit(V& v, PipelineConfig& c) {
   v("range_image_clusters", c.range_image_clusters);
   v("remnants_enabled", c.remnants_enabled);
   v("remnants", c.remnants);
+  v("fragments_enabled", c.fragments_enabled);
+  v("fragments", c.fragments);
   v("outliers_enabled", c.outliers_enabled);
   v("outliers", c.outliers);
   v("density_enabled", c.density_enabled);
@@ -204,6 +211,7 @@ void PipelineConfig::Validate() const {
       break;
   }
   if (remnants_enabled) remnants.Validate();
+  if (fragments_enabled) fragments.Validate();
   if (outliers_enabled) outliers.Validate();
   if (density_enabled) density.Validate();
 }
@@ -231,8 +239,10 @@ PipelineConfig PresetConfig(std::string_view name) {
     // no outlier or density filter (both cut real objects), silhouette on a fixed sample; the
     // ground points within 0.2 m of a cluster (tyres, sills in the ground band) given back to it,
     // and within 0.35 m those 0.12 m or more above the lowest ground around them and 10 m or more
-    // away (a far car's lowest ring, 0.2-0.3 m below its last clustered one; tuned on KITTI 0-9
-    // and SemanticKITTI 000000, checked on the other frames).
+    // away (a far car's lowest ring, 0.2-0.3 m below its last clustered one); the fragments
+    // below the minimum cluster size (a roof ring cut off by the windows) given to the nearest
+    // cluster within 1.5 times the clustering tolerance. Both tuned on KITTI 0-9 and
+    // SemanticKITTI 000000, checked on the other frames.
     config.ground = GroundMethod::kRegionwise;
     config.regionwise.plane_distance_m = 0.15F;
     config.cluster = ClusterMethod::kEuclidean;
@@ -244,6 +254,9 @@ PipelineConfig PresetConfig(std::string_view name) {
     config.remnants.raised_radius_m = 0.35F;
     config.remnants.raised_height_m = 0.12F;
     config.remnants.raised_min_range_m = 10.0F;
+    config.fragments_enabled = true;
+    config.fragments.radius_m = 0.45F;
+    config.fragments.radius_growth_per_m = 0.0225F;
     config.outliers_enabled = false;
     config.density_enabled = false;
     config.validation.silhouette_sample_size = 10000;

@@ -10,6 +10,7 @@
 
 #include "lidarclust/core/dbscan.hpp"
 #include "lidarclust/core/euclidean_clustering.hpp"
+#include "lidarclust/core/fragment_adoption.hpp"
 #include "lidarclust/core/ground_range_image.hpp"
 #include "lidarclust/core/ground_regionwise.hpp"
 #include "lidarclust/core/ground_remnants.hpp"
@@ -61,6 +62,11 @@ struct PipelineConfig {
   bool remnants_enabled = false;
   /// Ground remnant settings.
   GroundRemnantParams remnants;
+  /// Give the points left out of every cluster (fragments below the minimum cluster size) to
+  /// the nearest cluster within a reach growing with range.
+  bool fragments_enabled = false;
+  /// Fragment adoption settings.
+  FragmentAdoptionParams fragments;
   /// Unassign points far from their cluster centre and clusters that are too small.
   bool outliers_enabled = true;
   /// Per-cluster outlier settings.

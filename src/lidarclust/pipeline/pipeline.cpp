@@ -143,6 +143,10 @@ PipelineResult RunPipeline(const PointCloud& cloud, const PipelineConfig& config
     AttachGroundRemnants(*work, config.remnants, work_labels);
     clock.Lap("remnants", ground.non_ground.size());
   }
+  if (config.fragments_enabled) {
+    AdoptFragments(*work, config.fragments, work_labels);
+    clock.Lap("fragments", ground.non_ground.size());
+  }
 
   if (config.outliers_enabled) {
     work_labels = RemoveClusterOutliers(*work, std::move(work_labels), config.outliers);
