@@ -12,6 +12,14 @@
 #include "lidarclust/core/voxel_hash.hpp"
 
 namespace lidarclust {
+namespace {
+
+// Side of the squares that mark where loose points reach, metres.
+constexpr double kSquareM = 1.0;
+// Squares at most (beyond it, every clustered point is indexed).
+constexpr double kMaxSquares = 1 << 24;
+
+}  // namespace
 
 void FragmentAdoptionParams::Validate() const {
   if (!(radius_m > 0.0F) || !std::isfinite(radius_m)) {
@@ -29,14 +37,70 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
                                 " labels for a cloud of " + std::to_string(cloud.size()) +
                                 " points");
   }
-  Indices clustered;
   Indices loose;
   for (std::uint32_t i = 0; i < labels.size(); ++i) {
-    if (!cloud.points[i].allFinite()) continue;
-    if (labels[i] >= 0) clustered.push_back(i);
-    if (labels[i] == kUnassigned) loose.push_back(i);
+    if (labels[i] == kUnassigned && cloud.points[i].allFinite()) loose.push_back(i);
   }
-  if (clustered.empty() || loose.empty()) return;
+  if (loose.empty()) return;
+  // Squares of kSquareM marked within reach of a loose point: only the clustered points in them
+  // can be adopted by one, and only they are indexed (a scan's loose points are a few hundred
+  // near the clusters' edges; its clustered points tens of thousands).
+  double low[2] = {std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::infinity()};
+  double high[2] = {-low[0], -low[1]};
+  double max_reach = 0.0;
+  for (const std::uint32_t i : loose) {
+    const Point3f& p = cloud.points[i];
+    for (int a = 0; a < 2; ++a) {
+      low[a] = std::min(low[a], static_cast<double>(p[a]));
+      high[a] = std::max(high[a], static_cast<double>(p[a]));
+    }
+    max_reach = std::max(max_reach, static_cast<double>(params.radius_m) +
+                                        static_cast<double>(params.radius_growth_per_m) *
+                                            static_cast<double>(p.norm()));
+  }
+  const double squares_x = std::floor((high[0] - low[0] + 2.0 * max_reach) / kSquareM) + 1.0;
+  const double squares_y = std::floor((high[1] - low[1] + 2.0 * max_reach) / kSquareM) + 1.0;
+  const bool mapped = std::isfinite(squares_x * squares_y) &&
+                      squares_x * squares_y <= static_cast<double>(kMaxSquares);
+  const auto nx = static_cast<std::int64_t>(mapped ? squares_x : 0.0);
+  const auto ny = static_cast<std::int64_t>(mapped ? squares_y : 0.0);
+  std::vector<std::uint8_t> marked(static_cast<std::size_t>(nx * ny), 0);
+  const auto square = [&](double v, int a) {
+    return std::floor((v - (low[a] - max_reach)) / kSquareM);
+  };
+  if (mapped) {
+    for (const std::uint32_t i : loose) {
+      const Point3f& p = cloud.points[i];
+      const double reach =
+          static_cast<double>(params.radius_m) +
+          static_cast<double>(params.radius_growth_per_m) * static_cast<double>(p.norm());
+      const auto x0 = static_cast<std::int64_t>(square(p.x() - reach, 0));
+      const auto x1 = static_cast<std::int64_t>(square(p.x() + reach, 0));
+      const auto y0 = static_cast<std::int64_t>(square(p.y() - reach, 1));
+      const auto y1 = static_cast<std::int64_t>(square(p.y() + reach, 1));
+      for (std::int64_t x = std::max<std::int64_t>(x0, 0); x <= std::min(x1, nx - 1); ++x) {
+        for (std::int64_t y = std::max<std::int64_t>(y0, 0); y <= std::min(y1, ny - 1); ++y) {
+          marked[static_cast<std::size_t>(x * ny + y)] = 1;
+        }
+      }
+    }
+  }
+  const auto near_loose = [&](const Point3f& q) {
+    if (!mapped) return true;
+    const double sx = square(q.x(), 0);
+    const double sy = square(q.y(), 1);
+    if (!(sx >= 0.0 && sy >= 0.0 && sx < squares_x && sy < squares_y)) return false;
+    return marked[static_cast<std::size_t>(static_cast<std::int64_t>(sx) * ny +
+                                           static_cast<std::int64_t>(sy))] != 0;
+  };
+  Indices clustered;
+  for (std::uint32_t i = 0; i < labels.size(); ++i) {
+    if (labels[i] >= 0 && cloud.points[i].allFinite() && near_loose(cloud.points[i])) {
+      clustered.push_back(i);
+    }
+  }
+  if (clustered.empty()) return;
   // Cells of side radius_m (a hair over, so that rounding never hides a point): a clustered
   // point closer than the reach r lies within ceil(r / side) cells of the loose point's cell.
   const double side = static_cast<double>(params.radius_m) * (1.0 + 1e-6);
