@@ -103,7 +103,7 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
   if (clustered.empty()) return;
   // Cells of side radius_m (a hair over, so that rounding never hides a point): a clustered
   // point closer than the reach r lies within ceil(r / side) cells of the loose point's cell.
-  const double side = static_cast<double>(params.radius_m) * (1.0 + 1e-6);
+  const double side = std::max(static_cast<double>(params.radius_m), 1.0) * (1.0 + 1e-6);
   const detail::CellGrid grid = detail::BuildCellGrid(cloud, clustered, side, "radius_m");
   std::vector<std::pair<std::uint32_t, std::int32_t>> adopted;
   for (const std::uint32_t i : loose) {
@@ -132,10 +132,28 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
     const std::int64_t z_last = clip(at[2] + reach_cells, 2);
     float best_sq = std::numeric_limits<float>::infinity();
     std::uint32_t best = std::numeric_limits<std::uint32_t>::max();
+    // A cell is skipped when a lower bound on its distance, shrunk by these margins, is above
+    // the best squared distance so far (or the reach): every point in it is then strictly
+    // farther in float arithmetic too, so the answer is the brute-force one. The absolute
+    // margin covers the rounding of the cell bounds.
+    const double margin_m = 1e-4 * side;
+    const auto gap = [&](double v, double low) {
+      const double d = std::max(low - v, v - (low + side)) - margin_m;
+      return d > 0.0 ? d * d : 0.0;
+    };
+    const auto far = [&](double bound_sq) {
+      return bound_sq > 1e-12 &&
+             bound_sq * (1.0 - 1e-5) > static_cast<double>(std::min(best_sq, reach_sq));
+    };
     const auto search_column = [&](std::uint32_t k) {
+      const detail::CellCoord column = grid.ColumnCoord(k);
+      const double gap_xy = gap(p.x(), grid.origin_m[0] + side * static_cast<double>(column.x)) +
+                            gap(p.y(), grid.origin_m[1] + side * static_cast<double>(column.y));
+      if (far(gap_xy)) return;
       for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
         if (grid.cell_z[c] < z_first) continue;
         if (grid.cell_z[c] > z_last) break;
+        if (far(gap_xy + gap(p.z(), grid.origin_m[2] + side * grid.cell_z[c]))) continue;
         for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
           const float ex = grid.x[j] - p.x();
           const float ey = grid.y[j] - p.y();
@@ -149,8 +167,16 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
         }
       }
     };
-    // The window's columns one by one, or every occupied column when the window is larger
-    // than their count (a far point's reach can span the whole grid).
+    // The point's own column first (a near point found there prunes the others), then the
+    // window's columns one by one, or every occupied column when the window is larger than
+    // their count (a far point's reach can span the whole grid).
+    const auto own_x = static_cast<std::int64_t>(std::clamp(at[0], -1.0, 0.0 + grid.extent[0]));
+    const auto own_y = static_cast<std::int64_t>(std::clamp(at[1], -1.0, 0.0 + grid.extent[1]));
+    const bool own_inside =
+        own_x >= 0 && own_y >= 0 && own_x < grid.extent[0] && own_y < grid.extent[1];
+    const std::uint32_t own =
+        own_inside ? grid.FindColumn(own_x, own_y) : detail::CellGrid::kNoColumn;
+    if (own != detail::CellGrid::kNoColumn) search_column(own);
     const double window =
         static_cast<double>(x_last - x_first + 1) * static_cast<double>(y_last - y_first + 1);
     if (window <= static_cast<double>(grid.ColumnCount())) {
@@ -159,13 +185,15 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
         for (std::int64_t cy = std::max<std::int64_t>(y_first, 0);
              cy <= std::min(y_last, grid.extent[1] - 1); ++cy) {
           const std::uint32_t k = grid.FindColumn(cx, cy);
-          if (k != detail::CellGrid::kNoColumn) search_column(k);
+          if (k != detail::CellGrid::kNoColumn && k != own) search_column(k);
         }
       }
     } else {
       for (std::uint32_t k = 0; k < grid.ColumnCount(); ++k) {
         const detail::CellCoord c = grid.ColumnCoord(k);
-        if (c.x >= x_first && c.x <= x_last && c.y >= y_first && c.y <= y_last) search_column(k);
+        if (k != own && c.x >= x_first && c.x <= x_last && c.y >= y_first && c.y <= y_last) {
+          search_column(k);
+        }
       }
     }
     if (best != std::numeric_limits<std::uint32_t>::max()) adopted.emplace_back(i, labels[best]);
