@@ -1,0 +1,204 @@
+#include "lidarclust/core/fragment_adoption.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "lidarclust/core/voxel_hash.hpp"
+
+namespace lidarclust {
+namespace {
+
+// Side of the squares that mark where loose points reach, metres.
+constexpr double kSquareM = 1.0;
+// Squares at most (beyond it, every clustered point is indexed).
+constexpr double kMaxSquares = 1 << 24;
+
+}  // namespace
+
+void FragmentAdoptionParams::Validate() const {
+  if (!(radius_m > 0.0F) || !std::isfinite(radius_m)) {
+    throw std::invalid_argument("radius_m: must be a finite distance > 0 m");
+  }
+  if (!(radius_growth_per_m >= 0.0F) || !std::isfinite(radius_growth_per_m)) {
+    throw std::invalid_argument("radius_growth_per_m: must be finite and >= 0");
+  }
+}
+
+void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& params, Labels& labels) {
+  params.Validate();
+  if (labels.size() != cloud.size()) {
+    throw std::invalid_argument("labels: " + std::to_string(labels.size()) +
+                                " labels for a cloud of " + std::to_string(cloud.size()) +
+                                " points");
+  }
+  Indices loose;
+  for (std::uint32_t i = 0; i < labels.size(); ++i) {
+    if (labels[i] == kUnassigned && cloud.points[i].allFinite()) loose.push_back(i);
+  }
+  if (loose.empty()) return;
+  // Squares of kSquareM marked within reach of a loose point: only the clustered points in them
+  // can be adopted by one, and only they are indexed (a scan's loose points are a few hundred
+  // near the clusters' edges; its clustered points tens of thousands).
+  double low[2] = {std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::infinity()};
+  double high[2] = {-low[0], -low[1]};
+  double max_reach = 0.0;
+  for (const std::uint32_t i : loose) {
+    const Point3f& p = cloud.points[i];
+    for (int a = 0; a < 2; ++a) {
+      low[a] = std::min(low[a], static_cast<double>(p[a]));
+      high[a] = std::max(high[a], static_cast<double>(p[a]));
+    }
+    max_reach = std::max(max_reach, static_cast<double>(params.radius_m) +
+                                        static_cast<double>(params.radius_growth_per_m) *
+                                            static_cast<double>(p.norm()));
+  }
+  const double squares_x = std::floor((high[0] - low[0] + 2.0 * max_reach) / kSquareM) + 1.0;
+  const double squares_y = std::floor((high[1] - low[1] + 2.0 * max_reach) / kSquareM) + 1.0;
+  const bool mapped = std::isfinite(squares_x * squares_y) &&
+                      squares_x * squares_y <= static_cast<double>(kMaxSquares);
+  const auto nx = static_cast<std::int64_t>(mapped ? squares_x : 0.0);
+  const auto ny = static_cast<std::int64_t>(mapped ? squares_y : 0.0);
+  std::vector<std::uint8_t> marked(static_cast<std::size_t>(nx * ny), 0);
+  const auto square = [&](double v, int a) {
+    return std::floor((v - (low[a] - max_reach)) / kSquareM);
+  };
+  if (mapped) {
+    for (const std::uint32_t i : loose) {
+      const Point3f& p = cloud.points[i];
+      const double reach =
+          static_cast<double>(params.radius_m) +
+          static_cast<double>(params.radius_growth_per_m) * static_cast<double>(p.norm());
+      const auto x0 = static_cast<std::int64_t>(square(p.x() - reach, 0));
+      const auto x1 = static_cast<std::int64_t>(square(p.x() + reach, 0));
+      const auto y0 = static_cast<std::int64_t>(square(p.y() - reach, 1));
+      const auto y1 = static_cast<std::int64_t>(square(p.y() + reach, 1));
+      for (std::int64_t x = std::max<std::int64_t>(x0, 0); x <= std::min(x1, nx - 1); ++x) {
+        for (std::int64_t y = std::max<std::int64_t>(y0, 0); y <= std::min(y1, ny - 1); ++y) {
+          marked[static_cast<std::size_t>(x * ny + y)] = 1;
+        }
+      }
+    }
+  }
+  const auto near_loose = [&](const Point3f& q) {
+    if (!mapped) return true;
+    const double sx = square(q.x(), 0);
+    const double sy = square(q.y(), 1);
+    if (!(sx >= 0.0 && sy >= 0.0 && sx < squares_x && sy < squares_y)) return false;
+    return marked[static_cast<std::size_t>(static_cast<std::int64_t>(sx) * ny +
+                                           static_cast<std::int64_t>(sy))] != 0;
+  };
+  Indices clustered;
+  for (std::uint32_t i = 0; i < labels.size(); ++i) {
+    if (labels[i] >= 0 && cloud.points[i].allFinite() && near_loose(cloud.points[i])) {
+      clustered.push_back(i);
+    }
+  }
+  if (clustered.empty()) return;
+  // Cells of side radius_m (a hair over, so that rounding never hides a point): a clustered
+  // point closer than the reach r lies within ceil(r / side) cells of the loose point's cell.
+  const double side = std::max(static_cast<double>(params.radius_m), 1.0) * (1.0 + 1e-6);
+  const detail::CellGrid grid = detail::BuildCellGrid(cloud, clustered, side, "radius_m");
+  std::vector<std::pair<std::uint32_t, std::int32_t>> adopted;
+  for (const std::uint32_t i : loose) {
+    const Point3f& p = cloud.points[i];
+    const float reach_m = params.radius_m + params.radius_growth_per_m * p.norm();
+    const float reach_sq = reach_m * reach_m;
+    // Cell coordinates in double first: a loose point may lie arbitrarily far from the grid.
+    const double reach_cells = std::ceil(static_cast<double>(reach_m) / side);
+    double at[3];
+    bool out_of_reach = false;
+    for (int a = 0; a < 3; ++a) {
+      at[a] = std::floor((static_cast<double>(p[a]) - grid.origin_m[a]) / side);
+      const auto extent = static_cast<double>(grid.extent[a]);
+      out_of_reach = out_of_reach || at[a] + reach_cells < 0.0 || at[a] - reach_cells >= extent;
+    }
+    if (out_of_reach) continue;
+    // The window in cells, clipped to one cell beyond the grid on each side.
+    const auto clip = [&](double v, int a) {
+      return static_cast<std::int64_t>(std::clamp(v, -1.0, static_cast<double>(grid.extent[a])));
+    };
+    const std::int64_t x_first = clip(at[0] - reach_cells, 0);
+    const std::int64_t x_last = clip(at[0] + reach_cells, 0);
+    const std::int64_t y_first = clip(at[1] - reach_cells, 1);
+    const std::int64_t y_last = clip(at[1] + reach_cells, 1);
+    const std::int64_t z_first = clip(at[2] - reach_cells, 2);
+    const std::int64_t z_last = clip(at[2] + reach_cells, 2);
+    float best_sq = std::numeric_limits<float>::infinity();
+    std::uint32_t best = std::numeric_limits<std::uint32_t>::max();
+    // A cell is skipped when a lower bound on its distance, shrunk by these margins, is above
+    // the best squared distance so far (or the reach): every point in it is then strictly
+    // farther in float arithmetic too, so the answer is the brute-force one. The absolute
+    // margin covers the rounding of the cell bounds.
+    const double margin_m = 1e-4 * side;
+    const auto gap = [&](double v, double low) {
+      const double d = std::max(low - v, v - (low + side)) - margin_m;
+      return d > 0.0 ? d * d : 0.0;
+    };
+    const auto far = [&](double bound_sq) {
+      return bound_sq > 1e-12 &&
+             bound_sq * (1.0 - 1e-5) > static_cast<double>(std::min(best_sq, reach_sq));
+    };
+    const auto search_column = [&](std::uint32_t k) {
+      const detail::CellCoord column = grid.ColumnCoord(k);
+      const double gap_xy = gap(p.x(), grid.origin_m[0] + side * static_cast<double>(column.x)) +
+                            gap(p.y(), grid.origin_m[1] + side * static_cast<double>(column.y));
+      if (far(gap_xy)) return;
+      for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
+        if (grid.cell_z[c] < z_first) continue;
+        if (grid.cell_z[c] > z_last) break;
+        if (far(gap_xy + gap(p.z(), grid.origin_m[2] + side * grid.cell_z[c]))) continue;
+        for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
+          const float ex = grid.x[j] - p.x();
+          const float ey = grid.y[j] - p.y();
+          const float ez = grid.z[j] - p.z();
+          const float d_sq = ex * ex + ey * ey + ez * ez;
+          const std::uint32_t q = grid.cloud_index[j];
+          if (d_sq < reach_sq && (d_sq < best_sq || (d_sq == best_sq && q < best))) {
+            best_sq = d_sq;
+            best = q;
+          }
+        }
+      }
+    };
+    // The point's own column first (a near point found there prunes the others), then the
+    // window's columns one by one, or every occupied column when the window is larger than
+    // their count (a far point's reach can span the whole grid).
+    const auto own_x = static_cast<std::int64_t>(std::clamp(at[0], -1.0, 0.0 + grid.extent[0]));
+    const auto own_y = static_cast<std::int64_t>(std::clamp(at[1], -1.0, 0.0 + grid.extent[1]));
+    const bool own_inside =
+        own_x >= 0 && own_y >= 0 && own_x < grid.extent[0] && own_y < grid.extent[1];
+    const std::uint32_t own =
+        own_inside ? grid.FindColumn(own_x, own_y) : detail::CellGrid::kNoColumn;
+    if (own != detail::CellGrid::kNoColumn) search_column(own);
+    const double window =
+        static_cast<double>(x_last - x_first + 1) * static_cast<double>(y_last - y_first + 1);
+    if (window <= static_cast<double>(grid.ColumnCount())) {
+      for (std::int64_t cx = std::max<std::int64_t>(x_first, 0);
+           cx <= std::min(x_last, grid.extent[0] - 1); ++cx) {
+        for (std::int64_t cy = std::max<std::int64_t>(y_first, 0);
+             cy <= std::min(y_last, grid.extent[1] - 1); ++cy) {
+          const std::uint32_t k = grid.FindColumn(cx, cy);
+          if (k != detail::CellGrid::kNoColumn && k != own) search_column(k);
+        }
+      }
+    } else {
+      for (std::uint32_t k = 0; k < grid.ColumnCount(); ++k) {
+        const detail::CellCoord c = grid.ColumnCoord(k);
+        if (k != own && c.x >= x_first && c.x <= x_last && c.y >= y_first && c.y <= y_last) {
+          search_column(k);
+        }
+      }
+    }
+    if (best != std::numeric_limits<std::uint32_t>::max()) adopted.emplace_back(i, labels[best]);
+  }
+  for (const auto& [i, cluster] : adopted) labels[i] = cluster;
+}
+
+}  // namespace lidarclust
