@@ -1,0 +1,2 @@
+# The default preset without fragment adoption (for BENCHMARK.md's table).
+fragments_enabled: false
