@@ -16,6 +16,7 @@
 #include "lidarclust/core/parallel.hpp"
 #include "lidarclust/eval/dataset.hpp"
 #include "lidarclust/eval/evaluate.hpp"
+#include "lidarclust/eval/explain.hpp"
 #include "lidarclust/eval/report_json.hpp"
 #include "lidarclust/io/atomic_file.hpp"
 #include "lidarclust/io/config_file.hpp"
@@ -38,6 +39,7 @@ struct EvalOptions {
   std::string frames = "all";
   std::string json;
   bool per_frame = false;
+  std::string explain;
   FusionEvalOptions fusion;
 };
 
@@ -152,6 +154,12 @@ void PrintPerFrame(const std::vector<eval::MethodResult>& results) {
   }
 }
 
+void PrintMissed(const std::vector<eval::MethodResult>& results) {
+  const std::vector<std::string> lines = eval::MissedInstanceLines(results);
+  fmt::print("\nUnmatched instances ({}; --explain's CSV has every instance)\n", lines.size());
+  for (const std::string& line : lines) fmt::print("{}\n", line);
+}
+
 void PrintRuntime(const std::vector<eval::MethodResult>& results) {
   bool any = false;
   for (const auto& r : results) any = any || !r.runtime.empty();
@@ -201,6 +209,7 @@ int RunEval(const EvalOptions& o) {
     PrintGround(results);
     PrintInstances(results);
     if (o.per_frame) PrintPerFrame(results);
+    if (!o.explain.empty()) PrintMissed(results);
   }
   PrintRuntime(results);
   if (!o.json.empty()) {
@@ -210,6 +219,10 @@ int RunEval(const EvalOptions& o) {
       return report.dump(1) + "\n";
     }());
     fmt::print("\nwrote {}\n", o.json);
+  }
+  if (!o.explain.empty()) {
+    io::WriteTextAtomically(o.explain, eval::ExplainCsv(results));
+    fmt::print("\nwrote {}\n", o.explain);
   }
   return 0;
 }
@@ -240,6 +253,9 @@ void AddEvalCommand(CLI::App& app) {
   sub->add_option("--frames", o->frames, "Frame numbers, e.g. 0-5,8 (default: all)");
   sub->add_option("--json", o->json, "Write every figure, per frame and aggregated, as JSON");
   sub->add_flag("--per-frame", o->per_frame, "Also print F1 and PQ per frame");
+  sub->add_option("--explain", o->explain,
+                  "Write a CSV with every instance: where its points went (one cluster, several, "
+                  "ground, none) and why it was or was not matched; also print the misses");
   sub->footer(
       "Examples:\n"
       "  lidarclust eval ../shared/data/semantickitti/00 --pred pcl=out/pcl --frames 0-1\n"
@@ -247,6 +263,8 @@ void AddEvalCommand(CLI::App& app) {
       "--frames 0-19 --json eval.json\n"
       "  lidarclust eval ../shared/data/kitti_object --method default --config mine.yaml "
       "--no-indices --threads 1\n"
+      "  lidarclust eval ../shared/data/kitti_object --method default --frames 0-19 "
+      "--explain misses.csv\n"
       "  lidarclust eval ../shared/data/kitti_object --fusion --oracle --detector "
       "../shared/data/models/yolox_nano/yolox_nano.onnx --frames 0-19");
   AddFusionEvalOptions(*sub, o->fusion);

@@ -77,11 +77,38 @@ TEST(CliEval, PipelineRowsFromAPresetAndAConfigFileSideBySide) {
   EXPECT_NE(r.out.find("lidarclust_eval_euclid   total"), std::string::npos) << r.out;
 }
 
+TEST(CliEval, ExplainWritesEveryInstanceAndPrintsTheMisses) {
+  // The ground truth as a prediction misses nothing; a pipeline that puts every point in one
+  // cluster (Euclidean at 1000 m, no ground model) merges every object.
+  const fs::path csv = fs::temp_directory_path() / "lidarclust_eval_explain.csv";
+  fs::remove(csv);
+  const std::string ko = (testing::SharedDataDir() / "kitti_object").string();
+  CliRun r = RunCli(ko + " --method ground-truth --frames 0-1 --explain " + csv.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Unmatched instances (0;"), std::string::npos) << r.out;
+  std::string text = io::ReadWholeFile(csv);
+  EXPECT_EQ(text.rfind("method,frame,instance,class,class_name,points,", 0), 0U) << text;
+  EXPECT_NE(text.find("ground-truth,000000,0,5,Pedestrian,"), std::string::npos) << text;
+  EXPECT_EQ(text.find(",merged,"), std::string::npos) << text;
+  r = RunCli(ko + " --method default --set ground=none --set euclidean.tolerance_m=1000 " +
+             "--set euclidean.tolerance_growth_per_m=0 --set remnants_enabled=false " +
+             "--no-indices --frames 0 --explain " + csv.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Unmatched instances (1;"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(": merged: cluster 0 holds "), std::string::npos) << r.out;
+  text = io::ReadWholeFile(csv);
+  EXPECT_NE(text.find("default,000000,0,5,Pedestrian,"), std::string::npos) << text;
+  EXPECT_NE(text.find(",merged,"), std::string::npos) << text;
+  fs::remove(csv);
+}
+
 TEST(CliEval, ErrorsAreOneLineAndNonZero) {
   const std::string ko = (testing::SharedDataDir() / "kitti_object").string();
   for (const std::string& args : {std::string("/nonexistent/dataset --method ground-truth"),
                                   ko + " --method nope", ko + " --method ground-truth --frames 9-2",
-                                  ko + " --pred /nonexistent/preds", ko + " --frames 0"}) {
+                                  ko + " --pred /nonexistent/preds", ko + " --frames 0",
+                                  ko + " --method ground-truth --frames 0 --explain "
+                                       "/nonexistent/dir/explain.csv"}) {
     const CliRun r = RunCli(args);
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_EQ(r.err.rfind("lidarclust: error: ", 0), 0U) << args << ": " << r.err;

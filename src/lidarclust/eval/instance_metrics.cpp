@@ -104,7 +104,11 @@ InstanceTally TallyInstances(const Labels& pred, const InstanceGroundTruth& gt,
       class_keys.push_back((static_cast<std::uint64_t>(seg) << 32) |
                            static_cast<std::uint32_t>(gt.semantic[i]));
     }
-    if (inst >= 0) centroid_sum[inst] += cloud.points[i].cast<double>();
+    if (inst >= 0) {
+      centroid_sum[inst] += cloud.points[i].cast<double>();
+      if (pred[i] == kGround) ++tally.instances[inst].ground_points;
+      if (pred[i] < 0 && pred[i] != kGround) ++tally.instances[inst].unassigned_points;
+    }
   }
   std::sort(pair_keys.begin(), pair_keys.end());
   std::sort(class_keys.begin(), class_keys.end());
@@ -148,6 +152,10 @@ InstanceTally TallyInstances(const Labels& pred, const InstanceGroundTruth& gt,
       entropy.Add(o.points);  // segment -1 (labels -1 and -2) is one label
       if (o.segment < 0) continue;
       SegmentRecord& s = tally.segments[o.segment];
+      if (o.points > r.main_shared_points) {  // segments ascend: a tie keeps the smaller
+        r.main_segment = o.segment;
+        r.main_shared_points = o.points;
+      }
       if (IsPart(o.points, r.points)) ++r.parts;
       if (IsPart(o.points, s.points)) ++s.parts;
       if (!r.ignored) s.instance_classes.push_back(r.semantic);

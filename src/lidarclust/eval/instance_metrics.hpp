@@ -42,6 +42,13 @@ struct InstanceRecord {
   std::uint32_t parts = 0;
   /// Entropy (natural log) of the predicted labels of its points, -1 and -2 as one label (OSE).
   double entropy = 0.0;
+  /// Of its points: predicted ground (kGround), and in no cluster (kUnassigned or any other
+  /// negative label).
+  std::uint32_t ground_points = 0, unassigned_points = 0;
+  /// Index into InstanceTally::segments of the segment holding most of its points (ties: the
+  /// smaller index), or -1 when none does; and how many of its points that segment holds.
+  std::int32_t main_segment = -1;
+  std::uint32_t main_shared_points = 0;
   /// Section 3 only: best 3D IoU of its box hull with any segment's box (NaN when not computed).
   double best_box_iou = 0.0;
   /// Section 3 only: |range of the matched segment's centroid - range of the box centre|,

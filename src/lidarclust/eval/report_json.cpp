@@ -1,6 +1,9 @@
 #include "lidarclust/eval/report_json.hpp"
 
 #include <cmath>
+#include <string>
+
+#include "lidarclust/eval/explain.hpp"
 
 namespace lidarclust::eval {
 namespace {
@@ -55,6 +58,13 @@ Json InstancesJson(const InstanceTally& tally) {
         r.matched_segment < 0
             ? Json(nullptr)
             : Json(tally.segments[static_cast<std::size_t>(r.matched_segment)].label);
+    j["diagnosis"] = std::string(DiagnosisName(Diagnose(r)));
+    j["main_cluster"] = r.main_segment < 0
+                            ? Json(nullptr)
+                            : Json(tally.segments[static_cast<std::size_t>(r.main_segment)].label);
+    j["main_cluster_shared_points"] = r.main_shared_points;
+    j["ground_points"] = r.ground_points;
+    j["unassigned_points"] = r.unassigned_points;
     if (!std::isnan(r.best_box_iou)) j["best_box_iou"] = r.best_box_iou;
     if (!std::isnan(r.distance_error_m)) j["distance_error_m"] = r.distance_error_m;
     list.push_back(std::move(j));
