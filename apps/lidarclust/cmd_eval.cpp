@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -278,6 +279,9 @@ void AddEvalCommand(CLI::App& app) {
       scans.reserve(frames.size());
       for (const auto& frame : frames) scans.push_back(frame.scan);
       CheckMemoryLimit(scans, MaxPipelineBytesPerPoint(), 1, o->max_memory);
+    }
+    if (o->fusion.enabled && !o->explain.empty()) {
+      throw std::runtime_error("eval: --explain is for the instance protocols, not --fusion");
     }
     if (o->fusion.enabled) {
       RunFusionEval(o->dataset, o->frames, o->json, o->per_frame, o->threads, o->fusion);

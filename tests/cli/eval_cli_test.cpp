@@ -108,7 +108,8 @@ TEST(CliEval, ErrorsAreOneLineAndNonZero) {
                                   ko + " --method nope", ko + " --method ground-truth --frames 9-2",
                                   ko + " --pred /nonexistent/preds", ko + " --frames 0",
                                   ko + " --method ground-truth --frames 0 --explain "
-                                       "/nonexistent/dir/explain.csv"}) {
+                                       "/nonexistent/dir/explain.csv",
+                                  ko + " --fusion --oracle --frames 0 --explain x.csv"}) {
     const CliRun r = RunCli(args);
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_EQ(r.err.rfind("lidarclust: error: ", 0), 0U) << args << ": " << r.err;
