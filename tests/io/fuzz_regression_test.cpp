@@ -14,6 +14,7 @@
 #include "lidarclust/io/config_file.hpp"
 #include "lidarclust/io/kitti_bin.hpp"
 #include "lidarclust/io/kitti_object.hpp"
+#include "lidarclust/io/pcd.hpp"
 #include "lidarclust/io/ply.hpp"
 #include "lidarclust/io/timestamps.hpp"
 #include "test_paths.hpp"
@@ -115,6 +116,21 @@ TEST(FuzzRegression, KittiLabelCampaignTimeoutInputFailsClearly) {
   const auto path = Finding("kitti_label_campaign_timeout_under_load.txt");
   EXPECT_EQ(RuntimeErrorOf([&] { (void)ReadKittiLabels(path); }),
             path.string() + ":57: 6 fields, expected 15 (16 with a score)");
+}
+
+// Finding 11: two libFuzzer timeouts (> 1 s) of pcd in the third campaign of 2026-12-15 (at
+// 0.61 and 0.16 million runs, load average 3.4 to 4.2 on the 2 cores): the stacks were in
+// AddressSanitizer's allocator (madvise returning memory; memset recycling its quarantine), not
+// the parser, and the inputs replay in 6 to 32 ms. Kept so that they keep failing clearly.
+TEST(FuzzRegression, PcdCampaignTimeoutInputsFailClearly) {
+  const auto first = Finding("pcd_campaign_timeout_under_load_1.pcd");
+  EXPECT_EQ(RuntimeErrorOf([&] { (void)ReadPcd(first); }),
+            first.string() + ":5: TYPE has 10 entries but FIELDS has 9");
+  const auto second = Finding("pcd_campaign_timeout_under_load_2.pcd");
+  EXPECT_EQ(RuntimeErrorOf([&] { (void)ReadPcd(second); }),
+            second.string() +
+                ": DATA binary_compressed: corrupt LZF stream at input byte 31: back-reference "
+                "before the start of the output");
 }
 
 // Fuzz check (the campaign, kitti_object_calib at 1.46 million runs): finite values (an
