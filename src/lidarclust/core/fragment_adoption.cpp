@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "lidarclust/core/cell_nearest.hpp"
 #include "lidarclust/core/voxel_hash.hpp"
 
 namespace lidarclust {
@@ -154,17 +155,7 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
         if (grid.cell_z[c] < z_first) continue;
         if (grid.cell_z[c] > z_last) break;
         if (far(gap_xy + gap(p.z(), grid.origin_m[2] + side * grid.cell_z[c]))) continue;
-        for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
-          const float ex = grid.x[j] - p.x();
-          const float ey = grid.y[j] - p.y();
-          const float ez = grid.z[j] - p.z();
-          const float d_sq = ex * ex + ey * ey + ez * ez;
-          const std::uint32_t q = grid.cloud_index[j];
-          if (d_sq < reach_sq && (d_sq < best_sq || (d_sq == best_sq && q < best))) {
-            best_sq = d_sq;
-            best = q;
-          }
-        }
+        detail::ScanCellForNearest(grid, c, p, reach_sq, best_sq, best);
       }
     };
     // The point's own column first (a near point found there prunes the others), then the

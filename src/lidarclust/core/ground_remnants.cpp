@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "lidarclust/core/cell_nearest.hpp"
 #include "lidarclust/core/voxel_hash.hpp"
 
 namespace lidarclust {
@@ -300,17 +301,7 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
         if (grid.cell_z[c] < cz - reach) continue;
         if (grid.cell_z[c] > cz + reach) break;
         if (far(gap_xy + gap_sq[2][grid.cell_z[c] - cz + reach])) continue;
-        for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
-          const float ex = grid.x[j] - p.x();
-          const float ey = grid.y[j] - p.y();
-          const float ez = grid.z[j] - p.z();
-          const float d_sq = ex * ex + ey * ey + ez * ez;
-          const std::uint32_t q = grid.cloud_index[j];
-          if (d_sq < radius_sq && (d_sq < best_sq || (d_sq == best_sq && q < best))) {
-            best_sq = d_sq;
-            best = q;
-          }
-        }
+        detail::ScanCellForNearest(grid, c, p, radius_sq, best_sq, best);
       }
     };
     search_column(0, 0);
