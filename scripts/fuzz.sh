@@ -52,9 +52,10 @@ run_target() {
   if [ -n "$dict" ]; then args+=("-dict=$root/$dict"); fi
   local findings="$root/$build/findings/$t"
   mkdir -p "$findings"
-  # ASan never hands freed memory back to the kernel: its madvise calls stalled for over a
-  # second on a loaded machine and were reported as timeouts (findings 8 and 11).
-  ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_release_to_os_interval_ms=-1" \
+  # ASan never hands freed memory back to the kernel, and recycles its quarantine in small
+  # batches: its madvise calls and the memset of a 256 MB quarantine's recycling stalled for over
+  # a second on a loaded machine and were reported as timeouts (findings 8 and 11).
+  ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_release_to_os_interval_ms=-1:quarantine_size_mb=16" \
     "$root/$build/fuzz/${t}_fuzz" -timeout=1 -rss_limit_mb=2048 \
       -print_final_stats=1 -artifact_prefix="$findings/" "${args[@]}" "$@" >"$log" 2>&1
 }
