@@ -118,8 +118,8 @@ TEST(FuzzRegression, KittiLabelCampaignTimeoutInputFailsClearly) {
             path.string() + ":57: 6 fields, expected 15 (16 with a score)");
 }
 
-// Finding 11: two libFuzzer timeouts (> 1 s) of pcd in the third campaign of 2026-12-15 (at
-// 0.61 and 0.16 million runs, load average 3.4 to 4.2 on the 2 cores): the stacks were in
+// Finding 11: three libFuzzer timeouts (> 1 s) of pcd in the third campaign of 2026-12-15 (at
+// 0.61, 0.16 and 7.70 million runs, load average 3.4 to 6.7 on the 2 cores): the stacks were in
 // AddressSanitizer's allocator (madvise returning memory; memset recycling its quarantine), not
 // the parser, and the inputs replay in 6 to 32 ms. Kept so that they keep failing clearly.
 TEST(FuzzRegression, PcdCampaignTimeoutInputsFailClearly) {
@@ -130,6 +130,11 @@ TEST(FuzzRegression, PcdCampaignTimeoutInputsFailClearly) {
   EXPECT_EQ(RuntimeErrorOf([&] { (void)ReadPcd(second); }),
             second.string() +
                 ": DATA binary_compressed: corrupt LZF stream at input byte 31: back-reference "
+                "before the start of the output");
+  const auto third = Finding("pcd_campaign_timeout_under_load_3.pcd");
+  EXPECT_EQ(RuntimeErrorOf([&] { (void)ReadPcd(third); }),
+            third.string() +
+                ": DATA binary_compressed: corrupt LZF stream at input byte 293: back-reference "
                 "before the start of the output");
 }
 
