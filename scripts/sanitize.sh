@@ -5,10 +5,15 @@
 #         UndefinedBehaviorSanitizer (-DLIDARCLUST_SANITIZE=address,undefined) in build/asan,
 #         and the ctest suite run there: every test program (test_core, test_io, test_pipeline,
 #         test_eval, test_fusion, test_viz, test_cli with the ASan CLI, the 10-million-point
-#         limit test, the install/find_package consumer). Left out, and only it: the label
-#         `large` (the 100-million-point limit test: ~6 GB without ASan, and ASan's shadow
-#         memory and redzones would take it past this machine's memory; CI runs it without
-#         sanitizers). Not in CI yet: never run to its end (stopped for time on 2026-12-15).
+#         limit test's run, the install/find_package consumer). Left out: the label `large`
+#         (the 100-million-point limit test: ~6 GB without ASan, and ASan's shadow memory and
+#         redzones would take it past this machine's memory; CI runs it without sanitizers), and
+#         the two tests that bound the peak RSS (Limits.TenMillionPoints, MaxMemory.RunRefuses...):
+#         under ASan the RSS also holds its shadow memory, redzones and quarantine, so their
+#         bounds measure ASan, not the tool (run on 2026-12-15: no sanitizer report in either,
+#         only the bounds failed, 82.7 > 80 bytes per point and 1.25 GB > the 0.92 GB estimate;
+#         both pass without sanitizers, in scripts/test.sh). Not in CI (about 40 min on 2
+#         loaded cores); CI runs asan-core.
 #   asan-core: the same build, but only test_io, test_core and test_pipeline: what CI runs.
 #   tsan: ThreadSanitizer build in build/tsan with the std::thread backend of the parallel
 #         layer (-DLIDARCLUST_PARALLEL=std, src/lidarclust/core/parallel.hpp: every hand-off is
@@ -40,8 +45,9 @@ if [ "$what" = asan ] || [ "$what" = all ]; then
   echo "== AddressSanitizer + UndefinedBehaviorSanitizer (build/asan): build everything"
   configure build/asan address,undefined
   cmake --build build/asan -j "$jobs"
-  echo "== AddressSanitizer + UndefinedBehaviorSanitizer: every test but the label 'large'"
-  ctest --test-dir build/asan --output-on-failure -j "$jobs" -LE large
+  echo "== AddressSanitizer + UndefinedBehaviorSanitizer: every test but the label 'large' and the two RSS bounds"
+  ctest --test-dir build/asan --output-on-failure -j "$jobs" -LE large \
+    -E '^(Limits\.TenMillionPoints|MaxMemory\.RunRefusesBeforeLoadingAndRunsWithinTheEstimate)$'
 fi
 
 if [ "$what" = asan-core ]; then
