@@ -23,7 +23,7 @@
 #         determinism test, see below), test_eval (batch with several workers), test_fusion (the
 #         fusion determinism test, extrinsic refinement with 1 and 2 threads) and test_viz (the
 #         renders run the pipeline); TSAN_PROGRAMS="..." runs a subset (CI: test_core,
-#         test_pipeline, test_eval). scripts/tsan.supp: only entries for GDAL and OpenCV (it says
+#         test_pipeline, test_eval, test_fusion). scripts/tsan.supp: only entries for GDAL and OpenCV (it says
 #         why).
 # Any finding aborts the test that hit it, so the run fails. Benchmarks are not built here.
 set -euo pipefail
