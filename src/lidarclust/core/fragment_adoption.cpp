@@ -49,6 +49,12 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
   double low[2] = {std::numeric_limits<double>::infinity(),
                    std::numeric_limits<double>::infinity()};
   double high[2] = {-low[0], -low[1]};
+  // A loose point's reach in double, for marking the squares (the search below uses the float
+  // reach of the documented rule, which this covers).
+  const auto reach_of = [&](const Point3f& p) {
+    return static_cast<double>(params.radius_m) +
+           static_cast<double>(params.radius_growth_per_m) * static_cast<double>(p.norm());
+  };
   double max_reach = 0.0;
   for (const std::uint32_t i : loose) {
     const Point3f& p = cloud.points[i];
@@ -56,9 +62,7 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
       low[a] = std::min(low[a], static_cast<double>(p[a]));
       high[a] = std::max(high[a], static_cast<double>(p[a]));
     }
-    max_reach = std::max(max_reach, static_cast<double>(params.radius_m) +
-                                        static_cast<double>(params.radius_growth_per_m) *
-                                            static_cast<double>(p.norm()));
+    max_reach = std::max(max_reach, reach_of(p));
   }
   const double squares_x = std::floor((high[0] - low[0] + 2.0 * max_reach) / kSquareM) + 1.0;
   const double squares_y = std::floor((high[1] - low[1] + 2.0 * max_reach) / kSquareM) + 1.0;
@@ -73,9 +77,7 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
   if (mapped) {
     for (const std::uint32_t i : loose) {
       const Point3f& p = cloud.points[i];
-      const double reach =
-          static_cast<double>(params.radius_m) +
-          static_cast<double>(params.radius_growth_per_m) * static_cast<double>(p.norm());
+      const double reach = reach_of(p);
       const auto x0 = static_cast<std::int64_t>(square(p.x() - reach, 0));
       const auto x1 = static_cast<std::int64_t>(square(p.x() + reach, 0));
       const auto y0 = static_cast<std::int64_t>(square(p.y() - reach, 1));

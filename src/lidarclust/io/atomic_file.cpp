@@ -36,31 +36,44 @@ void WriteTextAtomically(const std::filesystem::path& path, std::string_view con
   });
 }
 
-std::string ReadWholeFile(const std::filesystem::path& path) {
-  // One sized read: the file's length first, then the bytes straight into the string.
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
+namespace {
+
+// Opens `path` positioned at its end and returns its size: the one sized read of ReadWholeFile
+// and ReadWholeFileBytes. Throws std::runtime_error naming the path.
+std::streamoff OpenForWholeRead(std::ifstream& in, const std::filesystem::path& path) {
+  in.open(path, std::ios::binary | std::ios::ate);
   if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
   const std::streamoff size = in.tellg();
   if (size < 0) throw std::runtime_error(path.string() + ": cannot tell the file size");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
   in.seekg(0);
-  in.read(bytes.data(), size);
+  return size;
+}
+
+// Reads exactly `size` bytes into `dst`, or throws naming the path.
+void ReadExactly(std::ifstream& in, char* dst, std::streamoff size,
+                 const std::filesystem::path& path) {
+  in.read(dst, size);
   if (in.gcount() != size) throw std::runtime_error(path.string() + ": read failed");
+}
+
+}  // namespace
+
+std::string ReadWholeFile(const std::filesystem::path& path) {
+  std::ifstream in;
+  const std::streamoff size = OpenForWholeRead(in, path);
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  ReadExactly(in, bytes.data(), size, path);
   return bytes;
 }
 
 FileBytes ReadWholeFileBytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw std::runtime_error(path.string() + ": cannot tell the file size");
+  std::ifstream in;
+  const std::streamoff size = OpenForWholeRead(in, path);
   FileBytes bytes;
   bytes.size = static_cast<std::size_t>(size);
   if (bytes.size == 0) return bytes;
   bytes.data = std::make_unique_for_overwrite<char[]>(bytes.size);
-  in.seekg(0);
-  in.read(bytes.data.get(), size);
-  if (in.gcount() != size) throw std::runtime_error(path.string() + ": read failed");
+  ReadExactly(in, bytes.data.get(), size, path);
   return bytes;
 }
 
