@@ -81,6 +81,18 @@ struct CoreLinker {
 
   [[nodiscard]] bool Active(std::uint32_t cell) const { return active[cell] != 0; }
   [[nodiscard]] double ReachM(std::uint32_t /*cell*/) const { return reach_m; }
+  [[nodiscard]] bool LinkedAdjacent(std::uint32_t a, std::uint32_t b) const {
+    for (std::uint32_t i = grid.cell_begin[a]; i < grid.cell_begin[a + 1]; ++i) {
+      if (core[i] == 0) continue;
+      for (std::uint32_t j = grid.cell_begin[b]; j < grid.cell_begin[b + 1]; ++j) {
+        if (core[j] != 0 && AnyNeighbour(&grid.x[j], &grid.y[j], &grid.z[j], 1, grid.x[i],
+                                         grid.y[i], grid.z[i], r)) {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
   [[nodiscard]] bool Linked(std::uint32_t a, std::uint32_t b, const CellBox& box_a,
                             const CellBox& box_b, double /*reach_m*/, LinkScratch& near_a) const {
     near_a.Clear();

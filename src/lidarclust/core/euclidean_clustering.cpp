@@ -61,6 +61,17 @@ struct FixedLinker {
 
   [[nodiscard]] bool Active(std::uint32_t /*cell*/) const { return true; }
   [[nodiscard]] double ReachM(std::uint32_t /*cell*/) const { return reach_m; }
+  [[nodiscard]] bool LinkedAdjacent(std::uint32_t a, std::uint32_t b) const {
+    for (std::uint32_t i = grid.cell_begin[a]; i < grid.cell_begin[a + 1]; ++i) {
+      for (std::uint32_t j = grid.cell_begin[b]; j < grid.cell_begin[b + 1]; ++j) {
+        if (SquaredDistance(grid.x[i], grid.y[i], grid.z[i], grid.x[j], grid.y[j], grid.z[j]) <
+            threshold_sq) {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
   [[nodiscard]] bool Linked(std::uint32_t a, std::uint32_t b, const CellBox& box_a,
                             const CellBox& box_b, double reach, LinkScratch& near_a) const {
     GatherNear(grid, b, box_a, reach, nullptr, near_a);
@@ -94,6 +105,18 @@ struct GrowingLinker {
 
   [[nodiscard]] bool Active(std::uint32_t /*cell*/) const { return true; }
   [[nodiscard]] double ReachM(std::uint32_t cell) const { return cell_reach[cell]; }
+  [[nodiscard]] bool LinkedAdjacent(std::uint32_t a, std::uint32_t b) const {
+    for (std::uint32_t i = grid.cell_begin[a]; i < grid.cell_begin[a + 1]; ++i) {
+      for (std::uint32_t j = grid.cell_begin[b]; j < grid.cell_begin[b + 1]; ++j) {
+        const float t = tolerance_m + growth_per_m * std::min(range_m[i], range_m[j]);
+        if (SquaredDistance(grid.x[i], grid.y[i], grid.z[i], grid.x[j], grid.y[j], grid.z[j]) <
+            t * t) {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
   [[nodiscard]] bool Linked(std::uint32_t a, std::uint32_t b, const CellBox& box_a,
                             const CellBox& box_b, double reach, LinkScratch& near_a) const {
     GatherNear(grid, b, box_a, reach, range_m.data(), near_a);
@@ -134,8 +157,12 @@ GrowingLinker MakeGrowingLinker(const CellGrid& grid, const EuclideanParams& par
 // Range bands of the growing tolerance: each band's tolerance at its far edge is at most this
 // many times the one at its near edge. A band's grid has cells sized by its near-edge
 // tolerance, so its search reaches about kBandRatio * sqrt(3) cells instead of the
-// (farthest tolerance / nearest tolerance) * sqrt(3) of one grid for the whole scan.
-constexpr double kBandRatio = 1.5;
+// (farthest tolerance / nearest tolerance) * sqrt(3) of one grid for the whole scan. Below
+// 2 / sqrt(3) = 1.1547 (with the slack) that is under 2 cells: the second round of
+// LinkNeighbourCells looks 2 cells out, not 3 (5 x 5 x 5 cells, not 7 x 7 x 7), for more and
+// smaller grids. On KITTI 000008: 1.5 -> 57.8 M instructions, 1.25 -> 56.6 M, 1.15 -> 56.3 M,
+// 1.1 -> 58.3 M (the clustering alone; same partition for any ratio).
+constexpr double kBandRatio = 1.15;
 
 // Joins, in `points` (one element per cloud index), every two points of `subset` that the
 // growing tolerance links. Band k holds the points with range in [low_k, high_k); every pair

@@ -44,7 +44,11 @@ struct LinkScratch {
 ///   double ReachM(std::uint32_t cell): an upper bound, metres, on the distance of any linked
 ///     pair with one point in this cell (the same bound must hold seen from either cell);
 ///   bool Linked(a, b, const CellBox& box_a, const CellBox& box_b, double reach_m,
-///     LinkScratch&): whether some point of cell a and some point of cell b are linked.
+///     LinkScratch&): whether some point of cell a and some point of cell b are linked;
+///   bool LinkedAdjacent(a, b): the same answer for two cells that touch (a face, an edge or a
+///     corner), asked without boxes: with cells of side link distance / sqrt(3), every point of
+///     one touching cell is within reach of the other's box, so a box test would drop nothing
+///     and a direct check of the pairs, stopping at the first linked one, is cheaper.
 /// Each unordered pair of cells is visited once, from the cell first in (x, y, z) order, in
 /// parallel over columns: first the pairs of touching cells, then (once most surfaces are one
 /// set and their pairs need no check) the cells two or more apart.
@@ -122,7 +126,7 @@ void LinkNeighbourCells(const CellGrid& grid, const Linker& linker, ConcurrentUn
               if (!linker.Active(a)) continue;
               const std::int32_t z = grid.cell_z[a];
               const double reach_sq = linker.ReachM(a) * linker.ReachM(a);
-              const CellBox box_a = grid.Box(here.x, here.y, z);
+              const CellBox box_a = touching ? CellBox{} : grid.Box(here.x, here.y, z);
               std::uint32_t root_a = sets.Find(a);
               const std::uint32_t snapshot_a = touching ? kNone : root_after_touching[a];
               for (Neighbour& n : columns) {
@@ -141,8 +145,14 @@ void LinkNeighbourCells(const CellGrid& grid, const Linker& linker, ConcurrentUn
                   if (!touching && root_after_touching[b] == snapshot_a) continue;
                   if (!touching && (n.gap_xy + gap(dz)) * side * side >= reach_sq) continue;
                   if (!linker.Active(b) || sets.Find(b) == root_a) continue;
-                  const CellBox box_b = grid.Box(here.x + n.dx, here.y + n.dy, grid.cell_z[b]);
-                  if (linker.Linked(a, b, box_a, box_b, std::sqrt(reach_sq), scratch)) {
+                  // The first round's pairs all touch; the second round's none.
+                  const bool linked =
+                      touching
+                          ? linker.LinkedAdjacent(a, b)
+                          : linker.Linked(a, b, box_a,
+                                          grid.Box(here.x + n.dx, here.y + n.dy, grid.cell_z[b]),
+                                          std::sqrt(reach_sq), scratch);
+                  if (linked) {
                     sets.Unite(a, b);
                     root_a = sets.Find(a);
                   }
