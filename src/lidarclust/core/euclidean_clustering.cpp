@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -164,13 +165,15 @@ GrowingLinker MakeGrowingLinker(const CellGrid& grid, const EuclideanParams& par
 // 1.1 -> 58.3 M (the clustering alone; same partition for any ratio).
 constexpr double kBandRatio = 1.15;
 
-// Joins, in `points` (one element per cloud index), every two points of `subset` that the
-// growing tolerance links. Band k holds the points with range in [low_k, high_k); every pair
-// whose nearer point lies in band k is searched in one grid over the points with range in
-// [low_k, high_k + t(high_k)) (the farther point is at most t(high_k) beyond), whose cells of
-// side t(low_k) / sqrt(3) are linked inside (every point there has a tolerance >= t(low_k)).
-void LinkGrowing(const PointCloud& cloud, const Indices& subset, const EuclideanParams& params,
-                 ConcurrentUnionFind& points) {
+// The labels of the growing tolerance. Band k holds the points with range in [low_k, high_k)
+// (their home band); every pair whose nearer point lies in band k is searched in one grid over
+// the points with range in [low_k, high_k + t(high_k)) (the farther point is at most t(high_k)
+// beyond), whose cells of side t(low_k) / sqrt(3) are linked inside (every point there has a
+// tolerance >= t(low_k)). The union-find elements are the cells of all bands; a point in two
+// bands' grids joins its two cells. A point's bands are consecutive (low and grid end both grow
+// with k), so it is joined band to band through its cell in the band before.
+Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
+                       const EuclideanParams& params) {
   std::vector<float> range_m(subset.size());
   double max_range_m = 0.0;
   for (std::size_t k = 0; k < subset.size(); ++k) {
@@ -187,76 +190,109 @@ void LinkGrowing(const PointCloud& cloud, const Indices& subset, const Euclidean
   const double growth = params.tolerance_growth_per_m;
   struct Band {
     double low;
+    double high;
     double t_low;
     double grid_end;
     Indices points;  // of the subset, in subset order
   };
   std::vector<Band> bands;
+  std::vector<double> grid_end;  // per band, increasing
   for (double low = 0.0; low <= max_range_m;) {
     const double t_low = t0 + growth * low;
     const double high = low + (kBandRatio - 1.0) * t_low / growth;
-    bands.push_back({low, t_low, (high + t0 + growth * high) * (1.0 + kSlack), {}});
+    bands.push_back({low, high, t_low, (high + t0 + growth * high) * (1.0 + kSlack), {}});
+    grid_end.push_back(bands.back().grid_end);
     low = high;
   }
-  // Every band's points in one pass: the bands' low edges increase, so the bands of a point
-  // end at the first whose low edge is above its range (most points are near, in the first).
+  // Every band's points in one pass: a point's first band is the first whose grid ends above
+  // its range, its last the last whose low edge is not above it.
   for (std::size_t k = 0; k < subset.size(); ++k) {
-    for (Band& band : bands) {
-      if (range_m[k] >= band.grid_end) continue;
-      if (!(range_m[k] >= band.low)) break;
-      band.points.push_back(subset[k]);
-    }
+    if (!std::isfinite(range_m[k])) continue;
+    std::size_t b = 0;  // most points are near: a scan from the first band is the quickest
+    while (b < grid_end.size() && double{range_m[k]} >= grid_end[b]) ++b;
+    for (; b < bands.size() && range_m[k] >= bands[b].low; ++b)
+      bands[b].points.push_back(subset[k]);
   }
-  for (Band& band_points : bands) {
-    const double t_low = band_points.t_low;
-    const Indices band = std::move(band_points.points);
-    const double side = t_low / std::sqrt(3.0) * (1.0 - kSlack);
-    const CellGrid grid = detail::BuildCellGrid(cloud, band, side, "tolerance_m");
+  range_m = {};
+  // Each band's cells linked inside it; then every band's cells in one forest, with each cell
+  // joined to its root in the band and each point's cell to its cell in the band before.
+  std::vector<detail::CellGrid> grids;
+  std::vector<GrowingLinker> linkers;
+  std::vector<std::uint32_t> first_cell;  // per band, the id of its cell 0 in the forest
+  std::vector<std::uint32_t> band_root;   // per forest element: its root within its band
+  grids.reserve(bands.size());
+  linkers.reserve(bands.size());
+  for (Band& band : bands) {
+    const Indices band_points = std::move(band.points);
+    const double side = band.t_low / std::sqrt(3.0) * (1.0 - kSlack);
+    grids.push_back(detail::BuildCellGrid(cloud, band_points, side, "tolerance_m"));
+    detail::CellGrid& grid = grids.back();
+    linkers.push_back(MakeGrowingLinker(grid, params));
     ConcurrentUnionFind cells(grid.CellCount());
-    detail::LinkNeighbourCells(grid, MakeGrowingLinker(grid, params), cells);
+    detail::LinkNeighbourCells(grid, linkers.back(), cells);
+    first_cell.push_back(static_cast<std::uint32_t>(band_root.size()));
     for (std::uint32_t c = 0; c < grid.CellCount(); ++c) {
-      const std::uint32_t root_point = grid.cloud_index[grid.cell_begin[cells.Find(c)]];
+      band_root.push_back(first_cell.back() + cells.Find(c));
+    }
+    // Only the cells, the cloud indices and the ranges are needed from here on.
+    grid.x = {};
+    grid.y = {};
+    grid.z = {};
+  }
+  ConcurrentUnionFind forest(band_root.size());
+  for (std::uint32_t e = 0; e < band_root.size(); ++e) {
+    if (band_root[e] != e) forest.Unite(e, band_root[e]);
+  }
+  // The cell of each point in the band before (written before it is read: a point in band b's
+  // grid with range below band b - 1's grid end was in band b - 1's grid too).
+  auto previous_cell = std::make_unique_for_overwrite<std::uint32_t[]>(cloud.size());
+  for (std::size_t b = 0; b < grids.size(); ++b) {
+    const detail::CellGrid& grid = grids[b];
+    const std::vector<float>& range = linkers[b].range_m;
+    for (std::uint32_t c = 0; c < grid.CellCount(); ++c) {
+      const std::uint32_t element = first_cell[b] + c;
       for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
-        points.Unite(grid.cloud_index[j], root_point);
+        const std::uint32_t q = grid.cloud_index[j];
+        if (b > 0 && double{range[j]} < bands[b - 1].grid_end)
+          forest.Unite(element, previous_cell[q]);
+        previous_cell[q] = element;
       }
     }
   }
-}
-
-// The labels of the growing tolerance: components of the point-level sets of LinkGrowing.
-Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
-                       const EuclideanParams& params) {
-  ConcurrentUnionFind points(cloud.size());
-  LinkGrowing(cloud, subset, params, points);
-  // Sets join only subset points, so every set of finite points has its root (its smallest
-  // element) in the subset: the roots are found and numbered from the subset alone.
-  std::vector<std::uint32_t> set_size(cloud.size(), 0);
-  std::vector<std::uint32_t> first_index(cloud.size(), std::numeric_limits<std::uint32_t>::max());
-  for (const std::uint32_t i : subset) {
-    const Point3f& p = cloud.points[i];
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) continue;
-    const std::uint32_t root = points.Find(i);
-    ++set_size[root];
-    first_index[root] = std::min(first_index[root], i);
-  }
-  // Kept sets numbered 0..K-1 in increasing order of their smallest cloud index.
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> order;  // (first index, root)
-  for (const std::uint32_t i : subset) {
-    if (set_size[i] > 0 && set_size[i] >= params.min_points && set_size[i] <= params.max_points &&
-        points.Find(i) == i) {
-      order.emplace_back(first_index[i], i);
+  previous_cell.reset();
+  // Per set (on its root): the number of points and the smallest cloud index, each point
+  // counted in its home band only.
+  std::vector<std::uint32_t> set_size(band_root.size(), 0);
+  std::vector<std::uint32_t> first_index(band_root.size(),
+                                         std::numeric_limits<std::uint32_t>::max());
+  const auto home = [&](std::size_t b, std::uint32_t j) {
+    return double{linkers[b].range_m[j]} < bands[b].high || b + 1 == bands.size();
+  };
+  for (std::size_t b = 0; b < grids.size(); ++b) {
+    const detail::CellGrid& grid = grids[b];
+    for (std::uint32_t c = 0; c < grid.CellCount(); ++c) {
+      const std::uint32_t root = forest.Find(first_cell[b] + c);
+      for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
+        if (!home(b, j)) continue;
+        ++set_size[root];
+        first_index[root] = std::min(first_index[root], grid.cloud_index[j]);
+      }
     }
   }
-  std::sort(order.begin(), order.end());
-  order.erase(std::unique(order.begin(), order.end()), order.end());  // a repeated subset index
-  std::vector<std::int32_t> root_id(cloud.size(), kUnassigned);
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    root_id[order[k].second] = static_cast<std::int32_t>(k);
-  }
+  const std::vector<std::int32_t> id =
+      detail::NumberSets(forest, first_index, [&](std::uint32_t root) {
+        return set_size[root] > 0 && set_size[root] >= params.min_points &&
+               set_size[root] <= params.max_points;
+      });
   Labels labels(cloud.size(), kUnassigned);
-  for (const std::uint32_t i : subset) {
-    const std::uint32_t root = points.Find(i);
-    if (set_size[root] > 0) labels[i] = root_id[root];
+  for (std::size_t b = 0; b < grids.size(); ++b) {
+    const detail::CellGrid& grid = grids[b];
+    for (std::uint32_t c = 0; c < grid.CellCount(); ++c) {
+      const std::int32_t cell_id = id[first_cell[b] + c];
+      for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
+        if (home(b, j)) labels[grid.cloud_index[j]] = cell_id;
+      }
+    }
   }
   return labels;
 }

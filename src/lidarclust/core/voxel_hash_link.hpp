@@ -38,6 +38,48 @@ struct LinkScratch {
   }
 };
 
+/// The occupied columns of a grid by direct lookup in a dense (x, y) table of column ids, built
+/// only when the table is small against the occupied columns (a scan's grids; not a sparse
+/// cloud over a large area, where ColumnSweep is used instead).
+class DenseColumns {
+ public:
+  /// The table of `grid`, or none (Usable() false) when it would exceed
+  /// max(2^16, kPerColumn x occupied columns) entries.
+  explicit DenseColumns(const CellGrid& grid) : grid_(grid) {
+    const double cells = static_cast<double>(grid.extent[0]) * static_cast<double>(grid.extent[1]);
+    const double limit = std::max(65536.0, kPerColumn * static_cast<double>(grid.ColumnCount()));
+    if (grid.ColumnCount() == 0 || cells > limit) return;
+    table_.assign(static_cast<std::size_t>(cells), CellGrid::kNoColumn);
+    for (std::uint32_t k = 0; k < grid.ColumnCount(); ++k) {
+      const CellCoord c = grid.ColumnCoord(k);
+      table_[static_cast<std::size_t>(c.x * grid.extent[1] + c.y)] = k;
+    }
+  }
+  /// Whether the table was built.
+  [[nodiscard]] bool Usable() const { return !table_.empty(); }
+  /// Sets `out` to the occupied columns at most `reach` columns from column k in x and in y,
+  /// from k on in (x, y) order (k itself included), in increasing order: what
+  /// ColumnSweep::Near(k, reach) lists with forward_only.
+  void ForwardNear(std::size_t k, std::int64_t reach, std::vector<NearColumn>& out) const {
+    out.clear();
+    const CellCoord here = grid_.ColumnCoord(k);
+    const std::int64_t ny = grid_.extent[1];
+    for (std::int64_t dx = 0; dx <= reach && here.x + dx < grid_.extent[0]; ++dx) {
+      const std::int64_t y_low = std::max<std::int64_t>(dx == 0 ? here.y : here.y - reach, 0);
+      const std::int64_t y_high = std::min(here.y + reach, ny - 1);
+      const std::uint32_t* row = table_.data() + (here.x + dx) * ny;
+      for (std::int64_t y = y_low; y <= y_high; ++y) {
+        if (row[y] != CellGrid::kNoColumn) out.push_back({row[y], dx, y - here.y});
+      }
+    }
+  }
+
+ private:
+  static constexpr double kPerColumn = 32.0;
+  const CellGrid& grid_;
+  std::vector<std::uint32_t> table_;
+};
+
 /// Joins, in `sets` (one element per cell), every two cells of `grid` whose points the linker
 /// links. The Linker provides:
 ///   bool Active(std::uint32_t cell): whether the cell takes part at all;
@@ -71,6 +113,7 @@ void LinkNeighbourCells(const CellGrid& grid, const Linker& linker, ConcurrentUn
     if (linker.Active(c)) max_reach = std::max(max_reach, linker.ReachM(c));
   }
   const auto max_reach_cells = static_cast<std::int64_t>(std::floor(max_reach / side)) + 1;
+  const DenseColumns dense(grid);
   // After the first round: each cell's root then, and each column's common root (kNone when
   // its cells are in several sets). Pairs with equal snapshots need no check in the second.
   constexpr std::uint32_t kNone = 0xFFFFFFFFU;
@@ -98,6 +141,7 @@ void LinkNeighbourCells(const CellGrid& grid, const Linker& linker, ConcurrentUn
         [&](std::size_t columns_begin, std::size_t columns_end) {
           LinkScratch scratch;
           std::vector<Neighbour> columns;
+          std::vector<NearColumn> near;
           ColumnSweep sweep(grid, max_reach_cells, /*forward_only=*/true);
           for (std::size_t k = columns_begin; k < columns_end; ++k) {
             const std::uint32_t first = grid.column_begin[k];
@@ -116,7 +160,8 @@ void LinkNeighbourCells(const CellGrid& grid, const Linker& linker, ConcurrentUn
             // In the second round, a column whose cells all had one root then is skipped for
             // every neighbour column in that same set (the per-cell check below, hoisted).
             const std::uint32_t common_k = touching ? kNone : column_root[k];
-            for (const NearColumn& n : sweep.Near(k, reach_cells)) {
+            if (dense.Usable()) dense.ForwardNear(k, reach_cells, near);
+            for (const NearColumn& n : dense.Usable() ? near : sweep.Near(k, reach_cells)) {
               if (common_k != kNone && column_root[n.column] == common_k) continue;
               const double gap_xy = gap(n.dx) + gap(n.dy);
               if (gap_xy * side * side >= column_reach * column_reach) continue;
