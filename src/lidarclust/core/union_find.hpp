@@ -34,9 +34,11 @@ class ConcurrentUnionFind {
     std::uint32_t parent = parent_[x].load(std::memory_order_relaxed);
     while (parent != x) {
       const std::uint32_t grandparent = parent_[parent].load(std::memory_order_relaxed);
-      if (grandparent != parent) {
-        parent_[x].compare_exchange_weak(parent, grandparent, std::memory_order_relaxed);
-      }
+      // A plain store, not a compare-and-swap: x is not a root, so only halving ever moves its
+      // parent, always to an ancestor (links only join trees); a store racing another halving
+      // may point x lower than the other did, but still at an ancestor, so the sets and roots
+      // are the same (and a locked instruction per step is avoided).
+      if (grandparent != parent) parent_[x].store(grandparent, std::memory_order_relaxed);
       x = parent;
       parent = parent_[x].load(std::memory_order_relaxed);
     }
