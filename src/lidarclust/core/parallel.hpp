@@ -8,6 +8,7 @@
 //        backend reports its task hand-off as races). scripts/sanitize.sh tsan builds it.
 // Callers must give results that do not depend on how a range is cut into chunks nor on which
 // thread runs a chunk (docs/DESIGN.md, determinism); both backends cut differently.
+#include <algorithm>
 #include <cstddef>
 #include <utility>
 
@@ -93,6 +94,18 @@ void ParallelFor(std::size_t begin, std::size_t end, std::size_t grain, const Bo
       [](const void* b, std::size_t lo, std::size_t hi) { (*static_cast<const Body*>(b))(lo, hi); },
       &body);
 #else
+  // One thread: the whole range as one chunk, without the task machinery (a scan's pipeline
+  // makes hundreds of these loops; callers' results never depend on the chunks).
+  if (MaxThreads() <= 1) {
+    if (chunking == Chunking::kSimple) {
+      for (std::size_t lo = begin; lo < end; lo += std::min(grain, end - lo)) {
+        body(lo, lo + std::min(grain, end - lo));
+      }
+    } else {
+      body(begin, end);
+    }
+    return;
+  }
   const auto run = [&](const tbb::blocked_range<std::size_t>& range) {
     body(range.begin(), range.end());
   };

@@ -80,6 +80,71 @@ class DenseColumns {
   std::vector<std::uint32_t> table_;
 };
 
+/// Cells per parallel task of the first round (the result never depends on the split).
+inline constexpr std::size_t kCellGrain = 2048;
+
+/// The first round of LinkNeighbourCells: joins every two touching cells (a face, an edge or a
+/// corner in common) that the linker's LinkedAdjacent links, each pair once, from the cell first
+/// in (x, y, z) order. The cells are sorted by key (x, y, z), and the cells at a fixed column
+/// offset (dx, dy) from increasing cells have increasing keys too: for each of the 5 forward
+/// offsets one pointer moving forward through the keys finds them (a merge of two sorted lists),
+/// with no column search.
+template <class Linker>
+void LinkTouchingCells(const CellGrid& grid, const Linker& linker, ConcurrentUnionFind& sets) {
+  const std::size_t cells = grid.CellCount();
+  if (cells == 0) return;
+  const int shift_x = grid.bits_y + grid.bits_z;
+  const int shift_y = grid.bits_z;
+  const std::uint64_t mask_y = (std::uint64_t{1} << grid.bits_y) - 1U;
+  const std::uint64_t mask_z = (std::uint64_t{1} << grid.bits_z) - 1U;
+  std::vector<std::uint64_t> key(cells);
+  for (std::size_t k = 0; k < grid.ColumnCount(); ++k) {
+    for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
+      key[c] = grid.column_key[k] << grid.bits_z | static_cast<std::uint64_t>(grid.cell_z[c]);
+    }
+  }
+  // The own column (only the cell above), then the four forward columns (z - 1 .. z + 1).
+  constexpr std::int64_t kForward[5][2] = {{0, 0}, {0, 1}, {1, -1}, {1, 0}, {1, 1}};
+  parallel::ParallelFor(0, cells, kCellGrain, [&](std::size_t lo, std::size_t hi) {
+    for (const auto& offset : kForward) {
+      const std::int64_t dx = offset[0];
+      const std::int64_t dy = offset[1];
+      const bool own = dx == 0 && dy == 0;
+      std::size_t p = cells;  // not placed yet
+      for (std::size_t a = lo; a < hi; ++a) {
+        if (!linker.Active(a)) continue;
+        const std::uint64_t ka = key[a];
+        const auto x = static_cast<std::int64_t>(ka >> shift_x);
+        const auto y = static_cast<std::int64_t>((ka >> shift_y) & mask_y);
+        const auto z = static_cast<std::int64_t>(ka & mask_z);
+        // Within the grid on every axis, so the keys below have no carry between fields.
+        if (x + dx >= grid.extent[0] || y + dy < 0 || y + dy >= grid.extent[1]) continue;
+        const bool above = z + 1 < grid.extent[2];
+        if (own && !above) continue;
+        const std::uint64_t centre = ((static_cast<std::uint64_t>(x + dx) << grid.bits_y |
+                                       static_cast<std::uint64_t>(y + dy))
+                                      << grid.bits_z) |
+                                     static_cast<std::uint64_t>(z);
+        const std::uint64_t low = own ? centre + 1 : (z > 0 ? centre - 1 : centre);
+        const std::uint64_t high = above ? centre + 1 : centre;
+        if (p == cells) {
+          p = static_cast<std::size_t>(std::lower_bound(key.begin(), key.end(), low) - key.begin());
+        }
+        while (p < cells && key[p] < low) ++p;
+        std::uint32_t root_a = sets.Find(static_cast<std::uint32_t>(a));
+        for (std::size_t b = p; b < cells && key[b] <= high; ++b) {
+          const auto cb = static_cast<std::uint32_t>(b);
+          if (!linker.Active(cb) || sets.Find(cb) == root_a) continue;
+          if (linker.LinkedAdjacent(static_cast<std::uint32_t>(a), cb)) {
+            sets.Unite(static_cast<std::uint32_t>(a), cb);
+            root_a = sets.Find(static_cast<std::uint32_t>(a));
+          }
+        }
+      }
+    }
+  });
+}
+
 /// Joins, in `sets` (one element per cell), every two cells of `grid` whose points the linker
 /// links. The Linker provides:
 ///   bool Active(std::uint32_t cell): whether the cell takes part at all;
@@ -92,10 +157,11 @@ class DenseColumns {
 ///     one touching cell is within reach of the other's box, so a box test would drop nothing
 ///     and a direct check of the pairs, stopping at the first linked one, is cheaper.
 /// Each unordered pair of cells is visited once, from the cell first in (x, y, z) order, in
-/// parallel over columns: first the pairs of touching cells, then (once most surfaces are one
-/// set and their pairs need no check) the cells two or more apart.
+/// parallel: first the pairs of touching cells (LinkTouchingCells), then (once most surfaces
+/// are one set and their pairs need no check) the cells two or more apart, over columns.
 template <class Linker>
 void LinkNeighbourCells(const CellGrid& grid, const Linker& linker, ConcurrentUnionFind& sets) {
+  LinkTouchingCells(grid, linker, sets);
   const double side = grid.cell_size_m;
   const auto gap = [](std::int64_t d) {
     const std::int64_t g = std::max<std::int64_t>(std::abs(d) - 1, 0);
@@ -115,98 +181,80 @@ void LinkNeighbourCells(const CellGrid& grid, const Linker& linker, ConcurrentUn
   const auto max_reach_cells = static_cast<std::int64_t>(std::floor(max_reach / side)) + 1;
   const DenseColumns dense(grid);
   // After the first round: each cell's root then, and each column's common root (kNone when
-  // its cells are in several sets). Pairs with equal snapshots need no check in the second.
+  // its cells are in several sets). Pairs with equal snapshots need no check.
   constexpr std::uint32_t kNone = 0xFFFFFFFFU;
-  std::vector<std::uint32_t> root_after_touching;
-  std::vector<std::uint32_t> column_root;
-  for (const bool touching : {true, false}) {
-    if (!touching) {
-      root_after_touching.resize(grid.CellCount());
-      column_root.assign(grid.ColumnCount(), kNone);
-      parallel::ParallelFor(
-          0, grid.ColumnCount(), kColumnGrain, [&](std::size_t lo, std::size_t hi) {
-            for (std::size_t k = lo; k < hi; ++k) {
-              std::uint32_t common = kNone;
-              for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
-                const std::uint32_t root = linker.Active(c) ? sets.Find(c) : kNone;
-                root_after_touching[c] = root;
-                common = c == grid.column_begin[k] || root == common ? root : kNone;
-              }
-              column_root[k] = common;
-            }
-          });
+  std::vector<std::uint32_t> root_after_touching(grid.CellCount());
+  std::vector<std::uint32_t> column_root(grid.ColumnCount(), kNone);
+  parallel::ParallelFor(0, grid.ColumnCount(), kColumnGrain, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k < hi; ++k) {
+      std::uint32_t common = kNone;
+      for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
+        const std::uint32_t root = linker.Active(c) ? sets.Find(c) : kNone;
+        root_after_touching[c] = root;
+        common = c == grid.column_begin[k] || root == common ? root : kNone;
+      }
+      column_root[k] = common;
     }
-    parallel::ParallelFor(
-        0, grid.ColumnCount(), kColumnGrain,
-        [&](std::size_t columns_begin, std::size_t columns_end) {
-          LinkScratch scratch;
-          std::vector<Neighbour> columns;
-          std::vector<NearColumn> near;
-          ColumnSweep sweep(grid, max_reach_cells, /*forward_only=*/true);
-          for (std::size_t k = columns_begin; k < columns_end; ++k) {
-            const std::uint32_t first = grid.column_begin[k];
-            const std::uint32_t last = grid.column_begin[k + 1];
-            double column_reach = 0.0;
-            for (std::uint32_t a = first; a < last; ++a) {
-              if (linker.Active(a)) column_reach = std::max(column_reach, linker.ReachM(a));
-            }
-            if (column_reach <= 0.0) continue;
-            // Touching cells first; then (once most surfaces are one set and most pairs need no
-            // check) the cells two or more apart.
-            const std::int64_t reach_cells =
-                touching ? 1 : static_cast<std::int64_t>(std::floor(column_reach / side)) + 1;
-            const CellCoord here = grid.ColumnCoord(k);
-            columns.clear();
-            // In the second round, a column whose cells all had one root then is skipped for
-            // every neighbour column in that same set (the per-cell check below, hoisted).
-            const std::uint32_t common_k = touching ? kNone : column_root[k];
-            if (dense.Usable()) dense.ForwardNear(k, reach_cells, near);
-            for (const NearColumn& n : dense.Usable() ? near : sweep.Near(k, reach_cells)) {
-              if (common_k != kNone && column_root[n.column] == common_k) continue;
-              const double gap_xy = gap(n.dx) + gap(n.dy);
-              if (gap_xy * side * side >= column_reach * column_reach) continue;
-              columns.push_back({n.column, grid.column_begin[n.column], n.dx, n.dy, gap_xy});
-            }
-            for (std::uint32_t a = first; a < last; ++a) {
-              if (!linker.Active(a)) continue;
-              const std::int32_t z = grid.cell_z[a];
-              const double reach_sq = linker.ReachM(a) * linker.ReachM(a);
-              const CellBox box_a = touching ? CellBox{} : grid.Box(here.x, here.y, z);
-              std::uint32_t root_a = sets.Find(a);
-              const std::uint32_t snapshot_a = touching ? kNone : root_after_touching[a];
-              for (Neighbour& n : columns) {
-                if (!touching && column_root[n.column] == snapshot_a) {
-                  continue;  // the whole column was in a's set already
-                }
-                const std::uint32_t end = grid.column_begin[n.column + 1];
-                while (n.low < end && grid.cell_z[n.low] < z - reach_cells) ++n.low;
-                // In the second round, the cells touching a (|dz| <= 1 in a touching column)
-                // were done in the first.
-                const bool skip_touching = !touching && n.dx <= 1 && n.dy >= -1 && n.dy <= 1;
-                for (std::uint32_t b = n.column == k ? a + 1 : n.low;
-                     b < end && grid.cell_z[b] <= z + reach_cells; ++b) {
-                  const std::int64_t dz = grid.cell_z[b] - z;
-                  if (skip_touching && dz >= -1 && dz <= 1) continue;
-                  if (!touching && root_after_touching[b] == snapshot_a) continue;
-                  if (!touching && (n.gap_xy + gap(dz)) * side * side >= reach_sq) continue;
-                  if (!linker.Active(b) || sets.Find(b) == root_a) continue;
-                  // The first round's pairs all touch; the second round's none.
-                  const bool linked =
-                      touching
-                          ? linker.LinkedAdjacent(a, b)
-                          : linker.Linked(a, b, box_a,
-                                          grid.Box(here.x + n.dx, here.y + n.dy, grid.cell_z[b]),
-                                          std::sqrt(reach_sq), scratch);
-                  if (linked) {
-                    sets.Unite(a, b);
-                    root_a = sets.Find(a);
-                  }
+  });
+  parallel::ParallelFor(
+      0, grid.ColumnCount(), kColumnGrain, [&](std::size_t columns_begin, std::size_t columns_end) {
+        LinkScratch scratch;
+        std::vector<Neighbour> columns;
+        std::vector<NearColumn> near;
+        ColumnSweep sweep(grid, max_reach_cells, /*forward_only=*/true);
+        for (std::size_t k = columns_begin; k < columns_end; ++k) {
+          const std::uint32_t first = grid.column_begin[k];
+          const std::uint32_t last = grid.column_begin[k + 1];
+          double column_reach = 0.0;
+          for (std::uint32_t a = first; a < last; ++a) {
+            if (linker.Active(a)) column_reach = std::max(column_reach, linker.ReachM(a));
+          }
+          if (column_reach <= 0.0) continue;
+          const auto reach_cells = static_cast<std::int64_t>(std::floor(column_reach / side)) + 1;
+          const CellCoord here = grid.ColumnCoord(k);
+          columns.clear();
+          // A column whose cells all had one root after the first round is skipped for every
+          // neighbour column in that same set (the per-cell check below, hoisted).
+          const std::uint32_t common_k = column_root[k];
+          if (dense.Usable()) dense.ForwardNear(k, reach_cells, near);
+          for (const NearColumn& n : dense.Usable() ? near : sweep.Near(k, reach_cells)) {
+            if (common_k != kNone && column_root[n.column] == common_k) continue;
+            const double gap_xy = gap(n.dx) + gap(n.dy);
+            if (gap_xy * side * side >= column_reach * column_reach) continue;
+            columns.push_back({n.column, grid.column_begin[n.column], n.dx, n.dy, gap_xy});
+          }
+          for (std::uint32_t a = first; a < last; ++a) {
+            if (!linker.Active(a)) continue;
+            const std::int32_t z = grid.cell_z[a];
+            const double reach_sq = linker.ReachM(a) * linker.ReachM(a);
+            const CellBox box_a = grid.Box(here.x, here.y, z);
+            std::uint32_t root_a = sets.Find(a);
+            const std::uint32_t snapshot_a = root_after_touching[a];
+            for (Neighbour& n : columns) {
+              if (column_root[n.column] == snapshot_a) continue;  // all in a's set already
+              const std::uint32_t end = grid.column_begin[n.column + 1];
+              while (n.low < end && grid.cell_z[n.low] < z - reach_cells) ++n.low;
+              // The cells touching a (|dz| <= 1 in a touching column) were done in the first
+              // round.
+              const bool touching_column = n.dx <= 1 && n.dy >= -1 && n.dy <= 1;
+              for (std::uint32_t b = n.column == k ? a + 1 : n.low;
+                   b < end && grid.cell_z[b] <= z + reach_cells; ++b) {
+                const std::int64_t dz = grid.cell_z[b] - z;
+                if (touching_column && dz >= -1 && dz <= 1) continue;
+                if (root_after_touching[b] == snapshot_a) continue;
+                if ((n.gap_xy + gap(dz)) * side * side >= reach_sq) continue;
+                if (!linker.Active(b) || sets.Find(b) == root_a) continue;
+                if (linker.Linked(a, b, box_a,
+                                  grid.Box(here.x + n.dx, here.y + n.dy, grid.cell_z[b]),
+                                  std::sqrt(reach_sq), scratch)) {
+                  sets.Unite(a, b);
+                  root_a = sets.Find(a);
                 }
               }
             }
           }
-        });
-  }
+        }
+      });
 }
 
 /// Numbers the sets of `sets` that `accept(root)` keeps as 0..K-1 in increasing order of
