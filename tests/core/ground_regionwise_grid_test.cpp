@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -144,6 +146,43 @@ TEST(BinnedPoints, IsAStableCountingSortOfTheSubset) {
     const Point3f& p = cloud.points[subset[expected[i].second]];
     ASSERT_EQ(binned.x[i], p.x());
     ASSERT_EQ(binned.z[i], p.z());
+  }
+}
+
+/// LowestMedian's definition by sorting: the (min(kept, lowest) / 2)-th smallest kept value.
+float SortedLowestMedian(std::vector<float> kept, std::uint32_t lowest) {
+  if (kept.empty()) return std::nanf("");
+  std::sort(kept.begin(), kept.end());
+  return kept[std::min<std::size_t>(kept.size(), lowest) / 2];
+}
+
+TEST(LowestMedian, EqualsTheSortedOrderStatisticWithTies) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> coarse(-6, 6);  // many ties
+  std::uniform_real_distribution<float> fine(-2.0F, 2.0F);
+  std::vector<float> spill;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const std::size_t n = static_cast<std::size_t>(trial % 97);
+    std::vector<float> values(n);
+    for (auto& v : values) {
+      v = trial % 2 == 0 ? static_cast<float>(coarse(rng)) * 0.25F : fine(rng);
+    }
+    if (trial % 5 == 0) std::sort(values.begin(), values.end(), std::greater<>());
+    const float floor = trial % 3 == 0 ? -1.0F : -1e30F;
+    const std::uint32_t lowest = std::array<std::uint32_t, 6>{1, 2, 10, 20, 63, 64}[trial % 6];
+    std::vector<float> kept;
+    for (const float v : values) {
+      if (v >= floor) kept.push_back(v);
+    }
+    const float got = LowestMedian(
+        n, [&](std::size_t i) { return values[i]; },
+        [&](std::size_t, float v) { return v >= floor; }, lowest, spill);
+    const float want = SortedLowestMedian(kept, lowest);
+    if (std::isnan(want)) {
+      EXPECT_TRUE(std::isnan(got)) << trial;
+    } else {
+      EXPECT_EQ(got, want) << trial << " n " << n << " lowest " << lowest;
+    }
   }
 }
 

@@ -68,38 +68,46 @@ GroundSegmentation SegmentGroundRegionwise(const PointCloud& cloud, const Indice
   // or below the plane they borrowed from a neighbour.
   std::vector<std::uint8_t>& is_ground = workspace.is_ground;
   is_ground.assign(subset.size(), 0);
+  const float limit = params.plane_distance_m;
   for (std::uint32_t b = 0; b < grid.BinCount(); ++b) {
     const bool own = decisions.verdicts[b] == detail::BinVerdict::kGround;
     if (!own && !decisions.borrowed_planes[b].valid) continue;
     const detail::BinPlane& plane = own ? decisions.planes[b] : decisions.borrowed_planes[b];
-    const float limit = params.plane_distance_m;
+    const detail::BinPlane& upper = decisions.upper_planes[b];
+    if (own && upper.valid) {
+      // Near or below either plane: one pass over the bin for both.
+      for (std::uint32_t i = binned.begin[b]; i < binned.begin[b + 1]; ++i) {
+        const bool lower_ground = plane.Distance(binned.x[i], binned.y[i], binned.z[i]) < limit;
+        const bool upper_ground = upper.Distance(binned.x[i], binned.y[i], binned.z[i]) < limit;
+        is_ground[binned.position[i]] = lower_ground || upper_ground ? 1 : 0;
+      }
+      continue;
+    }
     for (std::uint32_t i = binned.begin[b]; i < binned.begin[b + 1]; ++i) {
       is_ground[binned.position[i]] =
           plane.Distance(binned.x[i], binned.y[i], binned.z[i]) < limit ? 1 : 0;
-    }
-    const detail::BinPlane& upper = decisions.upper_planes[b];
-    if (!own || !upper.valid) continue;
-    for (std::uint32_t i = binned.begin[b]; i < binned.begin[b + 1]; ++i) {
-      if (upper.Distance(binned.x[i], binned.y[i], binned.z[i]) < limit) {
-        is_ground[binned.position[i]] = 1;
-      }
     }
   }
 
   std::size_t ground_count = 0;
   for (const auto g : is_ground) ground_count += g;
+  // Branch-free partition: every index is written to both outputs, and only the cursor of its
+  // side moves on (one spare slot at each end, dropped afterwards).
   GroundSegmentation out;
-  out.ground.resize(ground_count);
-  out.non_ground.resize(subset.size() - ground_count);
-  std::size_t next_ground = 0;
-  std::size_t next_other = 0;
+  out.ground.resize(ground_count + 1);
+  out.non_ground.resize(subset.size() - ground_count + 1);
+  std::uint32_t* ground = out.ground.data();
+  std::uint32_t* other = out.non_ground.data();
   for (std::size_t k = 0; k < subset.size(); ++k) {
-    if (is_ground[k] != 0) {
-      out.ground[next_ground++] = subset[k];
-    } else {
-      out.non_ground[next_other++] = subset[k];
-    }
+    const std::uint32_t index = subset[k];
+    const std::size_t g = is_ground[k];
+    *ground = index;
+    *other = index;
+    ground += g;
+    other += 1 - g;
   }
+  out.ground.pop_back();
+  out.non_ground.pop_back();
   return out;
 }
 

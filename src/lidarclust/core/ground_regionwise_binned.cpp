@@ -13,25 +13,32 @@ void BinnedPoints::Fill(const ConcentricZoneGrid& grid, const PointCloud& cloud,
   const std::size_t n = subset.size();
   const std::uint32_t bin_count = grid.BinCount();
   // The bin of every point first (the counting sort's key), block by block: the polar
-  // coordinates of a block in one branch-free loop that vectorises, then the bins.
+  // coordinates of a block in one branch-free loop that vectorises, then the bins. The points
+  // outside the grid go to a last, extra bin (bin_count), so that neither the count nor the
+  // placement below branches on them; the arrays are cut before it at the end.
   bin_of_.resize(n);
-  begin.assign(bin_count + 2, 0U);
+  gathered_x_.resize(n);
+  gathered_y_.resize(n);
+  gathered_z_.resize(n);
+  begin.assign(bin_count + 3, 0U);
+  const std::size_t cloud_size = cloud.size();
+  const Point3f* points = cloud.points.data();
   constexpr std::size_t kBlock = 256;
-  std::array<float, kBlock> bx{};
-  std::array<float, kBlock> by{};
-  std::array<float, kBlock> bz{};
   std::array<float, kBlock> range_sq{};
   std::array<float, kBlock> azimuth{};
   for (std::size_t start = 0; start < n; start += kBlock) {
     const std::size_t m = std::min(kBlock, n - start);
+    float* bx = gathered_x_.data() + start;
+    float* by = gathered_y_.data() + start;
+    float* bz = gathered_z_.data() + start;
     for (std::size_t j = 0; j < m; ++j) {
       const std::uint32_t index = subset[start + j];
-      if (index >= cloud.size()) {
+      if (index >= cloud_size) {
         throw std::invalid_argument("subset: index " + std::to_string(index) +
-                                    " is outside the cloud of " + std::to_string(cloud.size()) +
+                                    " is outside the cloud of " + std::to_string(cloud_size) +
                                     " points");
       }
-      const Point3f& p = cloud.points[index];
+      const Point3f& p = points[index];
       bx[j] = p.x();
       by[j] = p.y();
       bz[j] = p.z();
@@ -42,30 +49,33 @@ void BinnedPoints::Fill(const ConcentricZoneGrid& grid, const PointCloud& cloud,
       range_sq[j] = bx[j] * bx[j] + by[j] * by[j] + (bz[j] - bz[j]);
       azimuth[j] = FastAzimuth(by[j], bx[j]);
     }
+    std::uint32_t* bins = bin_of_.data() + start;
     for (std::size_t j = 0; j < m; ++j) {
-      const std::uint32_t bin = grid.BinOfPolar(range_sq[j], azimuth[j]);
-      bin_of_[start + j] = bin;
+      // kNoBin, the largest value, becomes the extra bin.
+      const std::uint32_t bin = std::min(grid.BinOfPolar(range_sq[j], azimuth[j]), bin_count);
+      bins[j] = bin;
       // Counted two slots ahead, so that the prefix sum leaves begin[b + 1] at the start of b.
-      if (bin != ConcentricZoneGrid::kNoBin) ++begin[bin + 2];
+      ++begin[bin + 2];
     }
   }
-  for (std::uint32_t b = 2; b < bin_count + 2; ++b) begin[b] += begin[b - 1];
-  const std::uint32_t binned = begin[bin_count + 1];
+  for (std::uint32_t b = 2; b < bin_count + 3; ++b) begin[b] += begin[b - 1];
+  const std::uint32_t binned = begin[bin_count + 1];  // the start of the extra bin
+  x.resize(n);
+  y.resize(n);
+  z.resize(n);
+  position.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t slot = begin[bin_of_[k] + 1]++;
+    x[slot] = gathered_x_[k];
+    y[slot] = gathered_y_[k];
+    z[slot] = gathered_z_[k];
+    position[slot] = static_cast<std::uint32_t>(k);
+  }
   x.resize(binned);
   y.resize(binned);
   z.resize(binned);
   position.resize(binned);
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::uint32_t bin = bin_of_[k];
-    if (bin == ConcentricZoneGrid::kNoBin) continue;
-    const std::uint32_t slot = begin[bin + 1]++;
-    const Point3f& p = cloud.points[subset[k]];
-    x[slot] = p.x();
-    y[slot] = p.y();
-    z[slot] = p.z();
-    position[slot] = static_cast<std::uint32_t>(k);
-  }
-  begin.pop_back();  // now begin[b] is the start of bin b, begin[bin_count] the end
+  begin.resize(bin_count + 1);  // now begin[b] is the start of bin b, begin[bin_count] the end
 }
 
 BinnedPoints BinPoints(const ConcentricZoneGrid& grid, const PointCloud& cloud,

@@ -27,6 +27,8 @@ struct BinnedPoints {
 
  private:
   std::vector<std::uint32_t> bin_of_;
+  // The subset's coordinates in subset order (read once from the cloud).
+  std::vector<float> gathered_x_, gathered_y_, gathered_z_;
 };
 
 /// The subset's points sorted into the grid's bins (BinnedPoints::Fill into new storage).

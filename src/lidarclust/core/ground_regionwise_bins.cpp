@@ -109,22 +109,13 @@ Eigen::Vector3f InnerReferenceNormal(const ConcentricZoneGrid& grid, const BinDe
 
 /// Median height above `plane` of the lowest min(n, seed_lowest_points) points of a bin
 /// (points more than noise_below_ground_m under it ignored as reflections); NaN when none is
-/// left. The heights go through scratch.heights.
+/// left.
 float LowestMedianAbove(const BinPlane& plane, const float* x, const float* y, const float* z,
                         std::size_t n, const RegionGroundParams& params, FitScratch& scratch) {
-  std::vector<float>& heights = scratch.heights;
-  heights.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    const float h = plane.Distance(x[i], y[i], z[i]);
-    if (h >= -params.noise_below_ground_m) heights.push_back(h);
-  }
-  if (heights.empty()) return std::numeric_limits<float>::quiet_NaN();
-  const std::size_t k = std::min<std::size_t>(heights.size(), params.seed_lowest_points);
-  const auto kth = heights.begin() + static_cast<std::ptrdiff_t>(k - 1);
-  std::nth_element(heights.begin(), kth, heights.end());
-  const auto mid = heights.begin() + static_cast<std::ptrdiff_t>(k / 2);
-  std::nth_element(heights.begin(), mid, kth + 1);
-  return *mid;
+  const float floor = -params.noise_below_ground_m;
+  return LowestMedian(
+      n, [&](std::size_t i) { return plane.Distance(x[i], y[i], z[i]); },
+      [&](std::size_t, float h) { return h >= floor; }, params.seed_lowest_points, scratch.heights);
 }
 
 /// For bin b, which is not ground: the plane of the flat reference bin next to it (the nearest

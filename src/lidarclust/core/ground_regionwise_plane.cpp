@@ -98,47 +98,49 @@ BinPlane PlaneOfMoments(const Moments& m, const Eigen::Vector3d& reference, doub
 /// R-GPF on the points where `eligible(i)`, seeded by `height(i)`: the seed height is the
 /// median of the lowest heights at or above `floor`, the seeds lie below it plus the seed
 /// margin, and each refit takes the eligible points within plane_distance_m of the last plane
-/// on either side (so that a reflection far below the ground cannot tilt it).
+/// on either side (so that a reflection far below the ground cannot tilt it). A refit that
+/// selects the same points as the fit before it would give the same plane again, and so would
+/// every refit after it: the fit stops there.
 template <typename Height, typename Eligible>
 BinPlane FitLayer(const float* x, const float* y, const float* z, std::size_t n, Height height,
                   Eligible eligible, float floor, const BinFitSettings& settings,
-                  double min_planarity, std::vector<float>& heights) {
+                  double min_planarity, FitScratch& scratch) {
   const Eigen::Vector3d line_prior = settings.line_prior_normal.cast<double>();
   if (n == 0) return {};
   // Seed height: the median of the lowest points (Patchwork's "lowest point representative"
   // takes their mean, which two reflections far below the ground can pull under every real
   // ground point).
-  heights.resize(n);
-  std::size_t kept = 0;
+  const float seed_height = LowestMedian(
+      n, [&](std::size_t i) { return height(i); },
+      [&](std::size_t i, float h) { return eligible(i) && h >= floor; },
+      settings.seed_lowest_points, scratch.heights);
+  if (std::isnan(seed_height)) return {};
+  const float seed_top = seed_height + settings.seed_margin_m;
+
+  std::vector<float>& weight = scratch.weights;
+  weight.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const float h = height(i);
-    heights[kept] = h;
-    kept += eligible(i) && h >= floor ? 1 : 0;
+    weight[i] = eligible(i) && h >= floor && h < seed_top ? 1.0F : 0.0F;
   }
-  heights.resize(kept);
-  if (heights.empty()) return {};
-  const std::size_t lowest = std::min<std::size_t>(settings.seed_lowest_points, heights.size());
-  const auto middle = heights.begin() + static_cast<std::ptrdiff_t>(lowest / 2);
-  std::nth_element(heights.begin(), middle, heights.end());
-  const float seed_top = *middle + settings.seed_margin_m;
-
   const Eigen::Vector3d reference(x[0], y[0], z[0]);
-  const auto moments = [&](auto keep) {
-    return SelectedMoments(x, y, z, n, x[0], y[0], z[0], keep);
+  const auto moments = [&] {
+    return SelectedMoments(x, y, z, n, x[0], y[0], z[0], [&](std::size_t i) { return weight[i]; });
   };
-  BinPlane plane = PlaneOfMoments(moments([&](std::size_t i) {
-                                    const float h = height(i);
-                                    return eligible(i) && h >= floor && h < seed_top ? 1.0F : 0.0F;
-                                  }),
-                                  reference, min_planarity, line_prior);
+  BinPlane plane = PlaneOfMoments(moments(), reference, min_planarity, line_prior);
   for (std::uint32_t it = 1; it < settings.fit_iterations && plane.valid; ++it) {
-    const BinPlane last = plane;
-    plane = PlaneOfMoments(moments([&](std::size_t i) {
-                             const float d = last.Distance(x[i], y[i], z[i]);
-                             return eligible(i) && std::fabs(d) < settings.plane_distance_m ? 1.0F
-                                                                                            : 0.0F;
-                           }),
-                           reference, min_planarity, line_prior);
+    // The weights of the points within plane_distance_m of the last plane, and whether any
+    // changed (an integer or, so that the loop vectorises).
+    const BinPlane& last = plane;
+    std::uint32_t changed = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const float d = last.Distance(x[i], y[i], z[i]);
+      const float w = eligible(i) && std::fabs(d) < settings.plane_distance_m ? 1.0F : 0.0F;
+      changed |= w != weight[i] ? 1U : 0U;
+      weight[i] = w;
+    }
+    if (changed == 0) break;
+    plane = PlaneOfMoments(moments(), reference, min_planarity, line_prior);
   }
   return plane;
 }
@@ -149,7 +151,7 @@ BinPlane FitBinPlane(const float* x, const float* y, const float* z, std::size_t
                      const BinFitSettings& settings, FitScratch& scratch) {
   return FitLayer(
       x, y, z, n, [&](std::size_t i) { return z[i]; }, [](std::size_t) { return true; },
-      settings.seed_floor_z_m, settings, settings.min_planarity, scratch.heights);
+      settings.seed_floor_z_m, settings, settings.min_planarity, scratch);
 }
 
 BinPlane FitUpperPlane(const float* x, const float* y, const float* z, std::size_t n,
@@ -175,7 +177,7 @@ BinPlane FitUpperPlane(const float* x, const float* y, const float* z, std::size
   const float* cz = scratch.z.data();
   return FitLayer(
       cx, cy, cz, kept, [&](std::size_t i) { return lower.Distance(cx[i], cy[i], cz[i]); },
-      [](std::size_t) { return true; }, min_height, settings, 0.0, scratch.heights);
+      [](std::size_t) { return true; }, min_height, settings, 0.0, scratch);
 }
 
 }  // namespace lidarclust::detail

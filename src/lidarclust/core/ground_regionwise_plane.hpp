@@ -3,8 +3,10 @@
 /// sec. III-C): seeds from the lowest points, a plane by PCA, re-selection of the points near
 /// the plane, iterated.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -56,9 +58,31 @@ struct BinFitSettings {
 struct FitScratch {
   /// Heights of the candidate seeds.
   std::vector<float> heights;
+  /// The 0 / 1 weight of every point in the current fit.
+  std::vector<float> weights;
   /// Candidate points of a second plane.
   std::vector<float> x, y, z;
 };
+
+/// The median of the lowest values: of the values value(i), i < n, that accept(i, value) keeps
+/// (never NaN), the (min(kept, lowest_points) / 2)-th smallest, counted from 0; NaN when none
+/// is kept. The kept values go through `heights`.
+template <typename Value, typename Accept>
+[[nodiscard]] float LowestMedian(std::size_t n, Value value, Accept accept,
+                                 std::uint32_t lowest_points, std::vector<float>& heights) {
+  heights.resize(n);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float v = value(i);
+    heights[kept] = v;
+    kept += accept(i, v) ? 1 : 0;
+  }
+  if (kept == 0) return std::numeric_limits<float>::quiet_NaN();
+  const auto middle =
+      heights.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(kept, lowest_points) / 2);
+  std::nth_element(heights.begin(), middle, heights.begin() + static_cast<std::ptrdiff_t>(kept));
+  return *middle;
+}
 
 /// The plane of one bin's points (x, y, z arrays of n points).
 [[nodiscard]] BinPlane FitBinPlane(const float* x, const float* y, const float* z, std::size_t n,
