@@ -2,6 +2,10 @@
 /// A cloud's points sorted into the bins of a concentric zone grid, for the per-bin fits.
 
 #include <cstdint>
+#include <memory>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "lidarclust/core/ground_regionwise_grid.hpp"
@@ -9,13 +13,39 @@
 
 namespace lidarclust::detail {
 
+/// std::allocator, except that value-initialisation (resize) leaves the elements uninitialised:
+/// the arrays below are written whole on every fill, and zeroing megabytes of them first, as
+/// std::vector's resize does, costs a pass of its own.
+template <typename T>
+struct UninitializedAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <typename U>
+  explicit UninitializedAllocator(const UninitializedAllocator<U>& /*other*/) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+/// A std::vector whose resize does not zero the new elements.
+template <typename T>
+using UninitializedVector = std::vector<T, UninitializedAllocator<T>>;
+
 /// A subset of a cloud sorted by bin (a counting sort, so points keep their subset order inside
 /// a bin), as parallel float arrays that the per-bin plane fits read contiguously.
 struct BinnedPoints {
   /// Coordinates, metres, in bin order.
-  std::vector<float> x, y, z;
+  UninitializedVector<float> x, y, z;
   /// For each sorted point, its position in the subset.
-  std::vector<std::uint32_t> position;
+  UninitializedVector<std::uint32_t> position;
   /// Points of bin b are [begin[b], begin[b + 1]); BinCount() + 1 entries.
   std::vector<std::uint32_t> begin;
 
@@ -26,9 +56,9 @@ struct BinnedPoints {
   void Fill(const ConcentricZoneGrid& grid, const PointCloud& cloud, const Indices& subset);
 
  private:
-  std::vector<std::uint32_t> bin_of_;
+  UninitializedVector<std::uint32_t> bin_of_;
   // The subset's coordinates in subset order (read once from the cloud).
-  std::vector<float> gathered_x_, gathered_y_, gathered_z_;
+  UninitializedVector<float> gathered_x_, gathered_y_, gathered_z_;
 };
 
 /// The subset's points sorted into the grid's bins (BinnedPoints::Fill into new storage).
