@@ -15,13 +15,10 @@ namespace lidarclust::detail {
 
 /// std::allocator, except that value-initialisation (resize) leaves the elements uninitialised:
 /// the arrays below are written whole on every fill, and zeroing megabytes of them first, as
-/// std::vector's resize does, costs a pass of its own.
+/// std::vector's resize does, costs a pass of its own. (std::allocator_traits rebinds it by
+/// its template argument: C++20's std::allocator has no rebind member to hide.)
 template <typename T>
 struct UninitializedAllocator : std::allocator<T> {
-  template <typename U>
-  struct rebind {
-    using other = UninitializedAllocator<U>;
-  };
   UninitializedAllocator() = default;
   template <typename U>
   explicit UninitializedAllocator(const UninitializedAllocator<U>& /*other*/) noexcept {}
