@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "lidarclust/core/cell_nearest.hpp"
+#include "lidarclust/core/column_bits.hpp"
 #include "lidarclust/core/voxel_hash.hpp"
 
 namespace lidarclust {
@@ -38,11 +39,20 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
                                 " labels for a cloud of " + std::to_string(cloud.size()) +
                                 " points");
   }
+  // One pass over the labels: the finite loose points and the finite clustered points (those
+  // out of every loose point's reach are dropped below).
   Indices loose;
+  Indices clustered;
   for (std::uint32_t i = 0; i < labels.size(); ++i) {
-    if (labels[i] == kUnassigned && cloud.points[i].allFinite()) loose.push_back(i);
+    const std::int32_t label = labels[i];
+    if (label == kGround || !cloud.points[i].allFinite()) continue;
+    if (label == kUnassigned) {
+      loose.push_back(i);
+    } else if (label >= 0) {
+      clustered.push_back(i);
+    }
   }
-  if (loose.empty()) return;
+  if (loose.empty() || clustered.empty()) return;
   // Squares of kSquareM marked within reach of a loose point: only the clustered points in them
   // can be adopted by one, and only they are indexed (a scan's loose points are a few hundred
   // near the clusters' edges; its clustered points tens of thousands).
@@ -89,25 +99,24 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
       }
     }
   }
+  // floor(v) lies in [0, squares) exactly when v does (squares is a whole number), and then the
+  // truncation is the floor: no libm call per clustered point.
   const auto near_loose = [&](const Point3f& q) {
-    if (!mapped) return true;
-    const double sx = square(q.x(), 0);
-    const double sy = square(q.y(), 1);
-    if (!(sx >= 0.0 && sy >= 0.0 && sx < squares_x && sy < squares_y)) return false;
-    return marked[static_cast<std::size_t>(static_cast<std::int64_t>(sx) * ny +
-                                           static_cast<std::int64_t>(sy))] != 0;
+    const double vx = (static_cast<double>(q.x()) - (low[0] - max_reach)) / kSquareM;
+    const double vy = (static_cast<double>(q.y()) - (low[1] - max_reach)) / kSquareM;
+    if (!(vx >= 0.0 && vy >= 0.0 && vx < squares_x && vy < squares_y)) return false;
+    return marked[static_cast<std::size_t>(static_cast<std::int64_t>(vx) * ny +
+                                           static_cast<std::int64_t>(vy))] != 0;
   };
-  Indices clustered;
-  for (std::uint32_t i = 0; i < labels.size(); ++i) {
-    if (labels[i] >= 0 && cloud.points[i].allFinite() && near_loose(cloud.points[i])) {
-      clustered.push_back(i);
-    }
+  if (mapped) {
+    std::erase_if(clustered, [&](std::uint32_t i) { return !near_loose(cloud.points[i]); });
   }
   if (clustered.empty()) return;
   // Cells of side radius_m (a hair over, so that rounding never hides a point): a clustered
   // point closer than the reach r lies within ceil(r / side) cells of the loose point's cell.
   const double side = std::max(static_cast<double>(params.radius_m), 1.0) * (1.0 + 1e-6);
   const detail::CellGrid grid = detail::BuildCellGrid(cloud, clustered, side, "radius_m");
+  const detail::ColumnBits column_bits(grid);
   std::vector<std::pair<std::uint32_t, std::int32_t>> adopted;
   for (const std::uint32_t i : loose) {
     const Point3f& p = cloud.points[i];
@@ -167,18 +176,35 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
     const auto own_y = static_cast<std::int64_t>(std::clamp(at[1], -1.0, 0.0 + grid.extent[1]));
     const bool own_inside =
         own_x >= 0 && own_y >= 0 && own_x < grid.extent[0] && own_y < grid.extent[1];
-    const std::uint32_t own =
-        own_inside ? grid.FindColumn(own_x, own_y) : detail::CellGrid::kNoColumn;
+    std::uint32_t own = detail::CellGrid::kNoColumn;
+    if (own_inside && column_bits.Usable()) {
+      std::uint32_t k = 0;
+      if (column_bits.Row(own_x, own_y, own_y, k) != 0) own = k;
+    } else if (own_inside) {
+      own = grid.FindColumn(own_x, own_y);
+    }
     if (own != detail::CellGrid::kNoColumn) search_column(own);
     const double window =
         static_cast<double>(x_last - x_first + 1) * static_cast<double>(y_last - y_first + 1);
     if (window <= static_cast<double>(grid.ColumnCount())) {
+      const std::int64_t y_low = std::max<std::int64_t>(y_first, 0);
+      const std::int64_t y_high = std::min(y_last, grid.extent[1] - 1);
       for (std::int64_t cx = std::max<std::int64_t>(x_first, 0);
            cx <= std::min(x_last, grid.extent[0] - 1); ++cx) {
-        for (std::int64_t cy = std::max<std::int64_t>(y_first, 0);
-             cy <= std::min(y_last, grid.extent[1] - 1); ++cy) {
-          const std::uint32_t k = grid.FindColumn(cx, cy);
-          if (k != detail::CellGrid::kNoColumn && k != own) search_column(k);
+        if (!column_bits.Usable()) {
+          for (std::int64_t cy = y_low; cy <= y_high; ++cy) {
+            const std::uint32_t k = grid.FindColumn(cx, cy);
+            if (k != detail::CellGrid::kNoColumn && k != own) search_column(k);
+          }
+          continue;
+        }
+        // The row in segments of up to 64 columns; the occupied ones have consecutive ids.
+        for (std::int64_t y0 = y_low; y0 <= y_high; y0 += 64) {
+          std::uint32_t k = 0;
+          for (std::uint64_t mask = column_bits.Row(cx, y0, std::min(y0 + 63, y_high), k);
+               mask != 0; mask &= mask - 1U, ++k) {
+            if (k != own) search_column(k);
+          }
         }
       }
     } else {

@@ -10,27 +10,21 @@
 #include <vector>
 
 #include "lidarclust/core/cell_nearest.hpp"
+#include "lidarclust/core/column_bits.hpp"
 #include "lidarclust/core/voxel_hash.hpp"
 
 namespace lidarclust {
 namespace {
-
-// Side of a coarse occupancy cell, 2^kCoarseBits columns (>= 4 columns, so that the 5 x 5
-// columns of the raised search span at most 2 x 2 of them).
-constexpr int kCoarseBits = 2;
 
 // floor(v) as an integer, without a libm call (SSE2 has no rounding instruction); |v| < 2^62.
 inline std::int64_t FloorToInt(double v) {
   const auto i = static_cast<std::int64_t>(v);
   return i - (static_cast<double>(i) > v ? 1 : 0);
 }
-// Columns of the one-bit occupancy at most (2^30 bits: 128 MB would be too much; 2^28 = 32 MB).
-constexpr std::int64_t kMaxFineColumns = std::int64_t{1} << 28;
 // Margin on the height filter, metres.
 constexpr float kHeightSlackM = 1e-3F;
-// Coarse cells (and height-map squares) at most (beyond it, every ground point looks its columns
-// up).
-constexpr std::int64_t kMaxCoarseCells = std::int64_t{1} << 24;
+// Height-map squares at most (beyond it, no height filter: every clustered point is indexed).
+constexpr std::int64_t kMaxSquares = std::int64_t{1} << 24;
 
 // The maximum over the 3 x 3 squares around each square of a rows x stride map (clipped to
 // it), taken along y, then along x (a maximum is exact in any order).
@@ -91,10 +85,25 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     const Point3f& p = cloud.points[i];
     return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
   };
-  // The finite ground points, collected once for the passes below.
+  // One pass over the labels: the finite ground points with their x, y bounds, and the finite
+  // clustered points (filtered by height below, once the ground map is known).
   Indices ground;
+  Indices clustered;
+  float low_f[2] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
+  float high_f[2] = {-low_f[0], -low_f[1]};
   for (std::uint32_t i = 0; i < labels.size(); ++i) {
-    if (labels[i] == kGround && finite(i)) ground.push_back(i);
+    const std::int32_t label = labels[i];
+    if (label == kGround) {
+      if (!finite(i)) continue;
+      ground.push_back(i);
+      const Point3f& p = cloud.points[i];
+      low_f[0] = std::min(low_f[0], p.x());
+      high_f[0] = std::max(high_f[0], p.x());
+      low_f[1] = std::min(low_f[1], p.y());
+      high_f[1] = std::max(high_f[1], p.y());
+    } else if (label >= 0 && finite(i)) {
+      clustered.push_back(i);
+    }
   }
   if (ground.empty()) return;
   // The highest ground point per square of side map_side (> radius): a clustered point can be
@@ -103,21 +112,15 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   // bumpers; not the bodies and walls above them) are searched.
   const float search_radius = std::max(params.radius_m, params.raised_radius_m);
   const double map_side = std::max(1.0, 1.01 * static_cast<double>(search_radius));
-  double low[2] = {std::numeric_limits<double>::infinity(),
-                   std::numeric_limits<double>::infinity()};
-  double high[2] = {-low[0], -low[1]};
-  for (const std::uint32_t i : ground) {
-    for (int a = 0; a < 2; ++a) {
-      low[a] = std::min(low[a], static_cast<double>(cloud.points[i][a]));
-      high[a] = std::max(high[a], static_cast<double>(cloud.points[i][a]));
-    }
-  }
+  // (The extremes of the floats, widened: the same as those of the widened floats.)
+  const double low[2] = {low_f[0], low_f[1]};
+  const double high[2] = {high_f[0], high_f[1]};
   const double inverse_map_side = 1.0 / map_side;
   const double squares_x = std::floor((high[0] - low[0]) / map_side) + 1.0;
   const double squares_y = std::floor((high[1] - low[1]) / map_side) + 1.0;
   // The map has a border of one square, so that the 3 x 3 maximum below is defined for every
   // square within one of the ground's.
-  const bool mapped = (squares_x + 2.0) * (squares_y + 2.0) <= static_cast<double>(kMaxCoarseCells);
+  const bool mapped = (squares_x + 2.0) * (squares_y + 2.0) <= static_cast<double>(kMaxSquares);
   const auto mx = static_cast<std::int64_t>(mapped ? squares_x : 0.0);
   const auto my = static_cast<std::int64_t>(mapped ? squares_y : 0.0);
   const std::int64_t stride = my + 2;
@@ -160,10 +163,7 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     has_clustered[map_index(sx, sy)] = 1;
     return true;
   };
-  Indices clustered;
-  for (std::uint32_t i = 0; i < labels.size(); ++i) {
-    if (labels[i] >= 0 && finite(i) && low_enough(cloud.points[i])) clustered.push_back(i);
-  }
+  std::erase_if(clustered, [&](std::uint32_t i) { return !low_enough(cloud.points[i]); });
   if (clustered.empty()) return;
   // Cells of side radius (or half the raised radius, when that is larger): every clustered point
   // closer than radius_m lies in the 3 x 3 x 3 cells around the ground point's cell, and every
@@ -173,68 +173,17 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   const int raised_reach = static_cast<double>(params.raised_radius_m) > side ? 2 : 1;
   const detail::CellGrid grid = detail::BuildCellGrid(cloud, clustered, side, "radius_m");
   if (grid.CellCount() == 0) return;
-  // Coarse cells of 2^kCoarseBits x 2^kCoarseBits columns, marked where any column is occupied:
-  // most ground points are far from every cluster and need no column lookup at all.
+  // The occupied columns as bits, and the columns within reach of one: most ground points near
+  // a cluster's square are still farther than a column from every clustered column and are
+  // rejected by one bit test.
   const std::int64_t nx = grid.extent[0];
   const std::int64_t ny = grid.extent[1];
-  const std::int64_t coarse_nx = (nx >> kCoarseBits) + 1;
-  const std::int64_t coarse_ny = (ny >> kCoarseBits) + 1;
-  const bool coarse = coarse_nx * coarse_ny <= kMaxCoarseCells;
-  std::vector<std::uint8_t> occupied(coarse ? static_cast<std::size_t>(coarse_nx * coarse_ny) : 0,
-                                     0);
-  if (coarse) {
-    for (std::uint32_t k = 0; k < grid.ColumnCount(); ++k) {
-      const detail::CellCoord c = grid.ColumnCoord(k);
-      occupied[static_cast<std::size_t>((c.x >> kCoarseBits) * coarse_ny + (c.y >> kCoarseBits))] =
-          1;
-    }
-  }
-  const auto near_occupied = [&](std::int64_t cx, std::int64_t cy, int reach) {
-    if (!coarse) return true;
-    // The (2 reach + 1)^2 columns around (cx, cy), clipped to the grid, lie in the coarse cells
-    // of its corners (at most 2 x 2, as 2 reach + 1 <= 5 columns fit in two coarse cells).
-    if (cx + reach < 0 || cy + reach < 0 || cx - reach >= nx || cy - reach >= ny) return false;
-    for (const std::int64_t x :
-         {std::max<std::int64_t>(cx - reach, 0), std::min(cx + reach, nx - 1)}) {
-      for (const std::int64_t y :
-           {std::max<std::int64_t>(cy - reach, 0), std::min(cy + reach, ny - 1)}) {
-        if (occupied[static_cast<std::size_t>((x >> kCoarseBits) * coarse_ny +
-                                              (y >> kCoarseBits))] != 0) {
-          return true;
-        }
-      }
-    }
-    return false;
-  };
-  // One bit per column (when the grid is small enough), so that empty columns need no search;
-  // a column's id is the number of set bits before its own (ids and bits both follow (x, y)
-  // order), counted per word ahead of time.
-  const bool fine = nx * ny <= kMaxFineColumns;
-  const std::size_t words = fine ? static_cast<std::size_t>((nx * ny >> 6) + 1) : 0;
-  std::vector<std::uint64_t> column_bits(words, 0);
-  std::vector<std::uint32_t> bits_before(words, 0);
-  if (fine) {
-    for (std::uint32_t k = 0; k < grid.ColumnCount(); ++k) {
-      const detail::CellCoord c = grid.ColumnCoord(k);
-      const auto bit = static_cast<std::uint64_t>(c.x * ny + c.y);
-      column_bits[bit >> 6] |= std::uint64_t{1} << (bit & 63U);
-    }
-    std::uint32_t count = 0;
-    for (std::size_t w = 0; w < words; ++w) {
-      bits_before[w] = count;
-      count += static_cast<std::uint32_t>(std::popcount(column_bits[w]));
-    }
-  }
-  const auto column = [&](std::int64_t cx, std::int64_t cy) {
-    if (cx < 0 || cy < 0 || cx >= nx || cy >= ny) return detail::CellGrid::kNoColumn;
-    if (fine) {
-      const auto bit = static_cast<std::uint64_t>(cx * ny + cy);
-      const std::uint64_t word = column_bits[bit >> 6];
-      if ((word >> (bit & 63U) & 1U) == 0) return detail::CellGrid::kNoColumn;
-      const std::uint64_t below = word & ((std::uint64_t{1} << (bit & 63U)) - 1U);
-      return bits_before[bit >> 6] + static_cast<std::uint32_t>(std::popcount(below));
-    }
-    return grid.FindColumn(cx, cy);
+  const detail::ColumnBits column_bits(grid);
+  const detail::ReachBits near_base(grid, 1);
+  const detail::ReachBits near_raised(grid, raised_reach);
+  const auto near_column = [&](std::int64_t cx, std::int64_t cy, int reach) {
+    const detail::ReachBits& near = reach == 1 ? near_base : near_raised;
+    return !near.Usable() || near.Near(cx, cy);
   };
   const float base_radius_sq = params.radius_m * params.radius_m;
   const float raised_radius_sq = params.raised_radius_m * params.raised_radius_m;
@@ -270,7 +219,7 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     const std::int64_t cx = cell[0];
     const std::int64_t cy = cell[1];
     const std::int64_t cz = cell[2];
-    if (cz < -reach || cz >= grid.extent[2] + reach || !near_occupied(cx, cy, reach)) continue;
+    if (cz < -reach || cz >= grid.extent[2] + reach || !near_column(cx, cy, reach)) continue;
     // gap_sq[a][d + reach]: the squared distance along axis a to the neighbour cells at offset d.
     double gap_sq[3][5];
     for (int a = 0; a < 3; ++a) {
@@ -290,13 +239,9 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
       return bound_sq > kMinBoundSq &&
              bound_sq * kBoundShrink > static_cast<double>(std::min(best_sq, radius_sq));
     };
-    // The own column first, so that a near point found there lets the others be skipped (the
-    // result, nearest with ties to the smaller index, does not depend on the order).
-    const auto search_column = [&](std::int64_t dx, std::int64_t dy) {
+    const auto search_column = [&](std::uint32_t k, std::int64_t dx, std::int64_t dy) {
       const double gap_xy = gap_sq[0][dx + reach] + gap_sq[1][dy + reach];
       if (far(gap_xy)) return;
-      const std::uint32_t k = column(cx + dx, cy + dy);
-      if (k == detail::CellGrid::kNoColumn) return;
       for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
         if (grid.cell_z[c] < cz - reach) continue;
         if (grid.cell_z[c] > cz + reach) break;
@@ -304,10 +249,32 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
         detail::ScanCellForNearest(grid, c, p, radius_sq, best_sq, best);
       }
     };
-    search_column(0, 0);
-    for (std::int64_t dx = -reach; dx <= reach; ++dx) {
-      for (std::int64_t dy = -reach; dy <= reach; ++dy) {
-        if (dx != 0 || dy != 0) search_column(dx, dy);
+    // The own column first, so that a near point found there lets the others be skipped (the
+    // result, nearest with ties to the smaller index, does not depend on the order).
+    const bool own_inside = cx >= 0 && cy >= 0 && cx < nx && cy < ny;
+    if (column_bits.Usable()) {
+      std::uint32_t k = 0;
+      if (own_inside && column_bits.Row(cx, cy, cy, k) != 0) search_column(k, 0, 0);
+      const std::int64_t y_first = std::max<std::int64_t>(cy - reach, 0);
+      const std::int64_t y_last = std::min(cy + reach, ny - 1);
+      for (std::int64_t x = std::max<std::int64_t>(cx - reach, 0);
+           y_first <= y_last && x <= std::min(cx + reach, nx - 1); ++x) {
+        // The occupied columns of the row segment have consecutive ids.
+        for (std::uint64_t mask = column_bits.Row(x, y_first, y_last, k); mask != 0;
+             mask &= mask - 1U, ++k) {
+          const std::int64_t y = y_first + std::countr_zero(mask);
+          if (x != cx || y != cy) search_column(k, x - cx, y - cy);
+        }
+      }
+    } else {
+      for (std::int64_t dx = -reach; dx <= reach; ++dx) {
+        for (std::int64_t dy = -reach; dy <= reach; ++dy) {
+          const std::int64_t x = cx + dx;
+          const std::int64_t y = cy + dy;
+          if (x < 0 || y < 0 || x >= nx || y >= ny) continue;
+          const std::uint32_t k = grid.FindColumn(x, y);
+          if (k != detail::CellGrid::kNoColumn) search_column(k, dx, dy);
+        }
       }
     }
     if (best != std::numeric_limits<std::uint32_t>::max()) attached.emplace_back(i, labels[best]);
