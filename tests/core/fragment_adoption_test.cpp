@@ -46,6 +46,15 @@ TEST(FragmentAdoption, MatchesBruteForceOnRandomLabelledClouds) {
     }
     cloud.points[3] = Point3f(std::nanf(""), 0.0F, 0.0F);
     labels[3] = kUnassigned;
+    // Non-finite clustered points attract nothing (one next to the loose point 10 in x and y).
+    const float inf = std::numeric_limits<float>::infinity();
+    cloud.points[4] = Point3f(cloud.points[10].x(), cloud.points[10].y(), std::nanf(""));
+    cloud.points[5] = Point3f(cloud.points[10].x(), cloud.points[10].y(), inf);
+    cloud.points[6] = Point3f(inf, cloud.points[10].y(), 0.0F);
+    labels[4] = 0;
+    labels[5] = 1;
+    labels[6] = 2;
+    labels[10] = kUnassigned;
     const FragmentAdoptionParams params{.radius_m = 0.3F, .radius_growth_per_m = 0.02F};
     const Labels expected = Oracle(cloud, labels, params);
     Labels got = labels;

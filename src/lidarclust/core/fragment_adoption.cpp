@@ -21,6 +21,87 @@ constexpr double kSquareM = 1.0;
 // Squares at most (beyond it, every clustered point is indexed).
 constexpr double kMaxSquares = 1 << 24;
 
+// The squares of kSquareM over the loose points' x, y extent widened by the largest reach.
+struct SquareMap {
+  const double* low;
+  double max_reach;
+  double squares_x;
+  double squares_y;
+};
+
+// Is the nearest clustered point of each loose point closer than its reach: each loose point
+// listed in the squares its reach_of overlaps, each clustered point compared with the loose
+// points of its own square (the same float distances and tie rule as ScanCellForNearest).
+template <class ReachOf>
+void AdoptBySquares(const PointCloud& cloud, const FragmentAdoptionParams& params,
+                    const Indices& loose, const SquareMap& map, const ReachOf& reach_of,
+                    Labels& labels) {
+  const auto nx = static_cast<std::int64_t>(map.squares_x);
+  const auto ny = static_cast<std::int64_t>(map.squares_y);
+  const auto square = [&](double v, int a) {
+    return std::floor((v - (map.low[a] - map.max_reach)) / kSquareM);
+  };
+  const auto for_each_square = [&](const Point3f& p, const auto& visit) {
+    const double reach = reach_of(p);
+    const auto x0 = static_cast<std::int64_t>(square(p.x() - reach, 0));
+    const auto x1 = static_cast<std::int64_t>(square(p.x() + reach, 0));
+    const auto y0 = static_cast<std::int64_t>(square(p.y() - reach, 1));
+    const auto y1 = static_cast<std::int64_t>(square(p.y() + reach, 1));
+    for (std::int64_t x = std::max<std::int64_t>(x0, 0); x <= std::min(x1, nx - 1); ++x) {
+      for (std::int64_t y = std::max<std::int64_t>(y0, 0); y <= std::min(y1, ny - 1); ++y) {
+        visit(static_cast<std::size_t>(x * ny + y));
+      }
+    }
+  };
+  // Square s lists members[begin[s] .. begin[s + 1] - 1] (counted, then filled backwards).
+  std::vector<std::uint32_t> begin(static_cast<std::size_t>(nx * ny) + 1, 0);
+  for (const std::uint32_t i : loose)
+    for_each_square(cloud.points[i], [&](std::size_t s) { ++begin[s]; });
+  for (std::size_t s = 1; s < begin.size(); ++s) begin[s] += begin[s - 1];
+  std::vector<std::uint32_t> members(begin.back());
+  for (std::uint32_t l = 0; l < loose.size(); ++l) {
+    for_each_square(cloud.points[loose[l]], [&](std::size_t s) { members[--begin[s]] = l; });
+  }
+  std::vector<float> reach_sq(loose.size());
+  for (std::size_t l = 0; l < loose.size(); ++l) {
+    const float reach_m =
+        params.radius_m + params.radius_growth_per_m * cloud.points[loose[l]].norm();
+    reach_sq[l] = reach_m * reach_m;
+  }
+  std::vector<float> best_sq(loose.size(), std::numeric_limits<float>::infinity());
+  std::vector<std::uint32_t> best(loose.size(), std::numeric_limits<std::uint32_t>::max());
+  // The clustered points straight from the labels: one with a non-finite x or y fails the
+  // square test, one with a non-finite z every distance test (its d_sq is NaN or infinite).
+  for (std::uint32_t j = 0; j < labels.size(); ++j) {
+    if (labels[j] < 0) continue;
+    const Point3f& q = cloud.points[j];
+    // floor(v) lies in [0, squares) exactly when v does (squares is a whole number), and then
+    // the truncation is the floor: no libm call per clustered point.
+    const double vx = (static_cast<double>(q.x()) - (map.low[0] - map.max_reach)) / kSquareM;
+    const double vy = (static_cast<double>(q.y()) - (map.low[1] - map.max_reach)) / kSquareM;
+    if (!(vx >= 0.0 && vy >= 0.0 && vx < map.squares_x && vy < map.squares_y)) continue;
+    const auto s = static_cast<std::size_t>(static_cast<std::int64_t>(vx) * ny +
+                                            static_cast<std::int64_t>(vy));
+    for (std::uint32_t e = begin[s]; e < begin[s + 1]; ++e) {
+      const std::uint32_t l = members[e];
+      const Point3f& p = cloud.points[loose[l]];
+      const float ex = q.x() - p.x();
+      const float ey = q.y() - p.y();
+      const float ez = q.z() - p.z();
+      const float d_sq = ex * ex + ey * ey + ez * ez;
+      if (d_sq < reach_sq[l] && (d_sq < best_sq[l] || (d_sq == best_sq[l] && j < best[l]))) {
+        best_sq[l] = d_sq;
+        best[l] = j;
+      }
+    }
+  }
+  // Loose and clustered points are disjoint: adopting one changes no clustered label (labels is
+  // read above only at clustered points).
+  for (std::size_t l = 0; l < loose.size(); ++l) {
+    if (best[l] != std::numeric_limits<std::uint32_t>::max()) labels[loose[l]] = labels[best[l]];
+  }
+}
+
 }  // namespace
 
 void FragmentAdoptionParams::Validate() const {
@@ -39,31 +120,25 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
                                 " labels for a cloud of " + std::to_string(cloud.size()) +
                                 " points");
   }
-  // One pass over the labels: the finite loose points and the finite clustered points (those
-  // out of every loose point's reach are dropped below).
   Indices loose;
-  Indices clustered;
   for (std::uint32_t i = 0; i < labels.size(); ++i) {
-    const std::int32_t label = labels[i];
-    if (label == kGround || !cloud.points[i].allFinite()) continue;
-    if (label == kUnassigned) {
-      loose.push_back(i);
-    } else if (label >= 0) {
-      clustered.push_back(i);
-    }
+    if (labels[i] == kUnassigned && cloud.points[i].allFinite()) loose.push_back(i);
   }
-  if (loose.empty() || clustered.empty()) return;
-  // Squares of kSquareM marked within reach of a loose point: only the clustered points in them
-  // can be adopted by one, and only they are indexed (a scan's loose points are a few hundred
-  // near the clusters' edges; its clustered points tens of thousands).
+  if (loose.empty()) return;
+  // Squares of kSquareM, each listing the loose points whose reach overlaps it: a clustered
+  // point is compared with the loose points of its square only (a scan's loose points are a few
+  // hundred near the clusters' edges, its clustered points tens of thousands; no index of the
+  // clustered points is built).
   double low[2] = {std::numeric_limits<double>::infinity(),
                    std::numeric_limits<double>::infinity()};
   double high[2] = {-low[0], -low[1]};
-  // A loose point's reach in double, for marking the squares (the search below uses the float
-  // reach of the documented rule, which this covers).
+  // A loose point's reach in double, a hair over the float reach of the documented rule (whose
+  // float distance test may accept a point a few 1e-7 beyond it), for listing the squares.
   const auto reach_of = [&](const Point3f& p) {
-    return static_cast<double>(params.radius_m) +
-           static_cast<double>(params.radius_growth_per_m) * static_cast<double>(p.norm());
+    return (static_cast<double>(params.radius_m) +
+            static_cast<double>(params.radius_growth_per_m) * static_cast<double>(p.norm())) *
+               (1.0 + 1e-5) +
+           1e-6;
   };
   double max_reach = 0.0;
   for (const std::uint32_t i : loose) {
@@ -78,42 +153,19 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
   const double squares_y = std::floor((high[1] - low[1] + 2.0 * max_reach) / kSquareM) + 1.0;
   const bool mapped = std::isfinite(squares_x * squares_y) &&
                       squares_x * squares_y <= static_cast<double>(kMaxSquares);
-  const auto nx = static_cast<std::int64_t>(mapped ? squares_x : 0.0);
-  const auto ny = static_cast<std::int64_t>(mapped ? squares_y : 0.0);
-  std::vector<std::uint8_t> marked(static_cast<std::size_t>(nx * ny), 0);
-  const auto square = [&](double v, int a) {
-    return std::floor((v - (low[a] - max_reach)) / kSquareM);
-  };
   if (mapped) {
-    for (const std::uint32_t i : loose) {
-      const Point3f& p = cloud.points[i];
-      const double reach = reach_of(p);
-      const auto x0 = static_cast<std::int64_t>(square(p.x() - reach, 0));
-      const auto x1 = static_cast<std::int64_t>(square(p.x() + reach, 0));
-      const auto y0 = static_cast<std::int64_t>(square(p.y() - reach, 1));
-      const auto y1 = static_cast<std::int64_t>(square(p.y() + reach, 1));
-      for (std::int64_t x = std::max<std::int64_t>(x0, 0); x <= std::min(x1, nx - 1); ++x) {
-        for (std::int64_t y = std::max<std::int64_t>(y0, 0); y <= std::min(y1, ny - 1); ++y) {
-          marked[static_cast<std::size_t>(x * ny + y)] = 1;
-        }
-      }
-    }
+    AdoptBySquares(cloud, params, loose, SquareMap{low, max_reach, squares_x, squares_y}, reach_of,
+                   labels);
+    return;
   }
-  // floor(v) lies in [0, squares) exactly when v does (squares is a whole number), and then the
-  // truncation is the floor: no libm call per clustered point.
-  const auto near_loose = [&](const Point3f& q) {
-    const double vx = (static_cast<double>(q.x()) - (low[0] - max_reach)) / kSquareM;
-    const double vy = (static_cast<double>(q.y()) - (low[1] - max_reach)) / kSquareM;
-    if (!(vx >= 0.0 && vy >= 0.0 && vx < squares_x && vy < squares_y)) return false;
-    return marked[static_cast<std::size_t>(static_cast<std::int64_t>(vx) * ny +
-                                           static_cast<std::int64_t>(vy))] != 0;
-  };
-  if (mapped) {
-    std::erase_if(clustered, [&](std::uint32_t i) { return !near_loose(cloud.points[i]); });
+  Indices clustered;
+  for (std::uint32_t i = 0; i < labels.size(); ++i) {
+    if (labels[i] >= 0 && cloud.points[i].allFinite()) clustered.push_back(i);
   }
   if (clustered.empty()) return;
-  // Cells of side radius_m (a hair over, so that rounding never hides a point): a clustered
-  // point closer than the reach r lies within ceil(r / side) cells of the loose point's cell.
+  // Beyond kMaxSquares (a loose point far out): an index of the clustered points, cells of side
+  // radius_m (a hair over, so that rounding never hides a point); a clustered point closer than
+  // the reach r lies within ceil(r / side) cells of the loose point's cell.
   const double side = std::max(static_cast<double>(params.radius_m), 1.0) * (1.0 + 1e-6);
   const detail::CellGrid grid = detail::BuildCellGrid(cloud, clustered, side, "radius_m");
   const detail::ColumnBits column_bits(grid);
