@@ -89,6 +89,8 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   // clustered points (filtered by height below, once the ground map is known).
   Indices ground;
   Indices clustered;
+  ground.reserve(labels.size());
+  clustered.reserve(labels.size());
   float low_f[2] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
   float high_f[2] = {-low_f[0], -low_f[1]};
   for (std::uint32_t i = 0; i < labels.size(); ++i) {
@@ -143,7 +145,11 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
                                       -std::numeric_limits<float>::infinity());
     for (std::size_t g = 0; g < ground.size(); ++g) {
       const Point3f& p = cloud.points[ground[g]];
-      const std::size_t s = map_index(square(p, 0), square(p, 1));
+      // A ground point lies at or above the map's low corner: the truncation is the floor.
+      const auto ground_square_of = [&](int a) {
+        return static_cast<std::int64_t>((static_cast<double>(p[a]) - low[a]) * inverse_map_side);
+      };
+      const std::size_t s = map_index(ground_square_of(0), ground_square_of(1));
       ground_square[g] = static_cast<std::uint32_t>(s);
       top[s] = std::max(top[s], p.z());
       if (!negated_bottom.empty()) negated_bottom[s] = std::max(negated_bottom[s], -p.z());
