@@ -86,9 +86,9 @@ inline constexpr std::size_t kCellGrain = 2048;
 /// The first round of LinkNeighbourCells: joins every two touching cells (a face, an edge or a
 /// corner in common) that the linker's LinkedAdjacent links, each pair once, from the cell first
 /// in (x, y, z) order. The cells are sorted by key (x, y, z), and the cells at a fixed column
-/// offset (dx, dy) from increasing cells have increasing keys too: for each of the 5 forward
-/// offsets one pointer moving forward through the keys finds them (a merge of two sorted lists),
-/// with no column search.
+/// offset (dx, dy) from increasing cells have increasing keys too: for each of the 4 forward
+/// column offsets one pointer moving forward through the keys finds them (a merge of two sorted
+/// lists), with no column search; the cell above in the own column is the next cell.
 template <class Linker>
 void LinkTouchingCells(const CellGrid& grid, const Linker& linker, ConcurrentUnionFind& sets) {
   const std::size_t cells = grid.CellCount();
@@ -103,42 +103,45 @@ void LinkTouchingCells(const CellGrid& grid, const Linker& linker, ConcurrentUni
       key[c] = grid.column_key[k] << grid.bits_z | static_cast<std::uint64_t>(grid.cell_z[c]);
     }
   }
-  // The own column (only the cell above), then the four forward columns (z - 1 .. z + 1).
-  constexpr std::int64_t kForward[5][2] = {{0, 0}, {0, 1}, {1, -1}, {1, 0}, {1, 1}};
+  // The four forward columns (z - 1 .. z + 1); the own column's cell above is the next cell.
+  constexpr std::int64_t kForward[4][2] = {{0, 1}, {1, -1}, {1, 0}, {1, 1}};
   parallel::ParallelFor(0, cells, kCellGrain, [&](std::size_t lo, std::size_t hi) {
-    for (const auto& offset : kForward) {
-      const std::int64_t dx = offset[0];
-      const std::int64_t dy = offset[1];
-      const bool own = dx == 0 && dy == 0;
-      std::size_t p = cells;  // not placed yet
-      for (std::size_t a = lo; a < hi; ++a) {
-        if (!linker.Active(a)) continue;
-        const std::uint64_t ka = key[a];
-        const auto x = static_cast<std::int64_t>(ka >> shift_x);
-        const auto y = static_cast<std::int64_t>((ka >> shift_y) & mask_y);
-        const auto z = static_cast<std::int64_t>(ka & mask_z);
+    std::size_t next[4] = {cells, cells, cells, cells};  // per offset; cells: not placed yet
+    for (std::size_t a = lo; a < hi; ++a) {
+      const auto ca = static_cast<std::uint32_t>(a);
+      if (!linker.Active(ca)) continue;
+      std::uint32_t root_a = sets.Find(ca);
+      const auto try_link = [&](std::uint32_t b) {
+        if (!linker.Active(b) || sets.Find(b) == root_a) return;
+        if (linker.LinkedAdjacent(ca, b)) {
+          sets.Unite(ca, b);
+          root_a = sets.Find(ca);
+        }
+      };
+      const std::uint64_t ka = key[a];
+      const auto z = static_cast<std::int64_t>(ka & mask_z);
+      const bool above = z + 1 < grid.extent[2];
+      if (above && a + 1 < cells && key[a + 1] == ka + 1) try_link(ca + 1);
+      const auto x = static_cast<std::int64_t>(ka >> shift_x);
+      const auto y = static_cast<std::int64_t>((ka >> shift_y) & mask_y);
+      for (int o = 0; o < 4; ++o) {
+        const std::int64_t dx = kForward[o][0];
+        const std::int64_t dy = kForward[o][1];
         // Within the grid on every axis, so the keys below have no carry between fields.
         if (x + dx >= grid.extent[0] || y + dy < 0 || y + dy >= grid.extent[1]) continue;
-        const bool above = z + 1 < grid.extent[2];
-        if (own && !above) continue;
         const std::uint64_t centre = ((static_cast<std::uint64_t>(x + dx) << grid.bits_y |
                                        static_cast<std::uint64_t>(y + dy))
                                       << grid.bits_z) |
                                      static_cast<std::uint64_t>(z);
-        const std::uint64_t low = own ? centre + 1 : (z > 0 ? centre - 1 : centre);
+        const std::uint64_t low = z > 0 ? centre - 1 : centre;
         const std::uint64_t high = above ? centre + 1 : centre;
+        std::size_t& p = next[o];
         if (p == cells) {
           p = static_cast<std::size_t>(std::lower_bound(key.begin(), key.end(), low) - key.begin());
         }
         while (p < cells && key[p] < low) ++p;
-        std::uint32_t root_a = sets.Find(static_cast<std::uint32_t>(a));
         for (std::size_t b = p; b < cells && key[b] <= high; ++b) {
-          const auto cb = static_cast<std::uint32_t>(b);
-          if (!linker.Active(cb) || sets.Find(cb) == root_a) continue;
-          if (linker.LinkedAdjacent(static_cast<std::uint32_t>(a), cb)) {
-            sets.Unite(static_cast<std::uint32_t>(a), cb);
-            root_a = sets.Find(static_cast<std::uint32_t>(a));
-          }
+          try_link(static_cast<std::uint32_t>(b));
         }
       }
     }
