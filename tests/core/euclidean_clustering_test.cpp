@@ -126,6 +126,9 @@ TEST(EuclideanClusters, GrowingToleranceMatchesBruteForceAcrossRangeBands) {
     const Labels got = EuclideanClusters(cloud, subset, params);
     EXPECT_EQ(got, Oracle(cloud, subset, params)) << "seed " << seed;
     EXPECT_GT(ClusterCount(got), 5) << "seed " << seed;
+    // An increasing subset takes the grids' unchecked build (the shuffled one the checked).
+    std::sort(subset.begin(), subset.end());
+    EXPECT_EQ(EuclideanClusters(cloud, subset, params), got) << "seed " << seed;
   }
 }
 
@@ -278,6 +281,10 @@ TEST(EuclideanClusters, BadParametersAndSubsetsNameTheProblem) {
   EXPECT_NE(message(p, {}).find("max_points"), std::string::npos);
   EXPECT_NE(message({}, {0, 2}).find("subset"), std::string::npos);
   EXPECT_NE(message({}, {1, 1}).find("repeats"), std::string::npos);
+  p = {};
+  p.tolerance_growth_per_m = 0.015F;
+  EXPECT_NE(message(p, {1, 1}).find("repeats"), std::string::npos);
+  EXPECT_NE(message(p, {0, 2}).find("subset"), std::string::npos);
 }
 
 TEST(EuclideanClusters, SameLabelsForEveryThreadCount) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -23,6 +24,7 @@ using detail::CellGrid;
 // Relative slack on distance bounds: covers float32 rounding of the squared distances (about
 // 1e-7), so a cell bound never misses a pair that the float predicate accepts.
 constexpr double kSlack = 1e-5;
+constexpr float kInf = std::numeric_limits<float>::infinity();
 
 using detail::CellBox;
 using detail::LinkScratch;
@@ -194,6 +196,7 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
     double t_low;
     double grid_end;
     Indices points;  // of the subset, in subset order
+    detail::PointBounds bounds{{kInf, kInf, kInf}, {-kInf, -kInf, -kInf}};
   };
   std::vector<Band> bands;
   std::vector<double> grid_end;  // per band, increasing
@@ -210,10 +213,22 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
     if (!std::isfinite(range_m[k])) continue;
     std::size_t b = 0;  // most points are near: a scan from the first band is the quickest
     while (b < grid_end.size() && double{range_m[k]} >= grid_end[b]) ++b;
-    for (; b < bands.size() && range_m[k] >= bands[b].low; ++b)
-      bands[b].points.push_back(subset[k]);
+    const Point3f& p = cloud.points[subset[k]];
+    for (; b < bands.size() && range_m[k] >= bands[b].low; ++b) {
+      Band& band = bands[b];
+      band.points.push_back(subset[k]);
+      for (int a = 0; a < 3; ++a) {
+        band.bounds.min[a] = std::min(band.bounds.min[a], p[a]);
+        band.bounds.max[a] = std::max(band.bounds.max[a], p[a]);
+      }
+    }
   }
   range_m = {};
+  // The band points are finite (a finite range), in range (checked above) and, from a strictly
+  // increasing subset, never repeated: their grids need no checking pass. Other subsets take
+  // the checked build, which reports a repeated index.
+  const bool increasing =
+      std::adjacent_find(subset.begin(), subset.end(), std::greater_equal<>()) == subset.end();
   // Each band's cells linked inside it; then every band's cells in one forest, with each cell
   // joined to its root in the band and each point's cell to its cell in the band before.
   std::vector<detail::CellGrid> grids;
@@ -223,9 +238,11 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
   grids.reserve(bands.size());
   linkers.reserve(bands.size());
   for (Band& band : bands) {
-    const Indices band_points = std::move(band.points);
     const double side = band.t_low / std::sqrt(3.0) * (1.0 - kSlack);
-    grids.push_back(detail::BuildCellGrid(cloud, band_points, side, "tolerance_m"));
+    grids.push_back(increasing ? detail::BuildCellGridOfChecked(cloud, std::move(band.points),
+                                                                band.bounds, side, "tolerance_m")
+                               : detail::BuildCellGrid(cloud, band.points, side, "tolerance_m"));
+    band.points = {};
     detail::CellGrid& grid = grids.back();
     linkers.push_back(MakeGrowingLinker(grid, params));
     ConcurrentUnionFind cells(grid.CellCount());

@@ -39,6 +39,9 @@ struct FiniteSubset {
   std::array<float, 3> max{};
 };
 
+CellGrid BuildFromFinite(const PointCloud& cloud, FiniteSubset finite, double cell_size_m,
+                         std::string_view size_field);
+
 FiniteSubset CollectFinite(const PointCloud& cloud, const Indices& subset) {
   FiniteSubset out;
   out.index.reserve(subset.size());
@@ -141,9 +144,21 @@ void RadixSort(Words& keys, Indices& values, int bits) {
 
 CellGrid BuildCellGrid(const PointCloud& cloud, const Indices& subset, double cell_size_m,
                        std::string_view size_field) {
+  return BuildFromFinite(cloud, CollectFinite(cloud, subset), cell_size_m, size_field);
+}
+
+CellGrid BuildCellGridOfChecked(const PointCloud& cloud, Indices subset, const PointBounds& bounds,
+                                double cell_size_m, std::string_view size_field) {
+  return BuildFromFinite(cloud, {std::move(subset), bounds.min, bounds.max}, cell_size_m,
+                         size_field);
+}
+
+namespace {
+
+CellGrid BuildFromFinite(const PointCloud& cloud, FiniteSubset finite, double cell_size_m,
+                         std::string_view size_field) {
   CellGrid grid;
   grid.cell_size_m = cell_size_m;
-  FiniteSubset finite = CollectFinite(cloud, subset);
   const std::size_t n = finite.index.size();
   grid.cell_begin.push_back(0);
   grid.column_begin.push_back(0);
@@ -222,6 +237,8 @@ CellGrid BuildCellGrid(const PointCloud& cloud, const Indices& subset, double ce
   grid.column_begin.push_back(static_cast<std::uint32_t>(grid.cell_z.size()));
   return grid;
 }
+
+}  // namespace
 
 std::uint32_t CellGrid::FindColumn(std::int64_t cx, std::int64_t cy) const {
   if (cx < 0 || cy < 0 || cx >= extent[0] || cy >= extent[1]) return kNoColumn;

@@ -6,6 +6,7 @@
 /// hash table from cell to points, with sequential instead of random memory access and no table
 /// to build. Memory is linear in the points.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -146,5 +147,20 @@ class ColumnSweep {
 /// naming "subset" when an index is out of range or repeated.
 [[nodiscard]] CellGrid BuildCellGrid(const PointCloud& cloud, const Indices& subset,
                                      double cell_size_m, std::string_view size_field);
+
+/// The exact smallest and largest coordinate of a set of points on each axis, metres.
+struct PointBounds {
+  /// Smallest x, y, z.
+  std::array<float, 3> min{};
+  /// Largest x, y, z.
+  std::array<float, 3> max{};
+};
+
+/// BuildCellGrid for a subset its caller has checked already (every index in range and none
+/// repeated, every point finite) and whose bounds it has taken: the same grid without the
+/// checking pass. Still throws for cells too small for the extent.
+[[nodiscard]] CellGrid BuildCellGridOfChecked(const PointCloud& cloud, Indices subset,
+                                              const PointBounds& bounds, double cell_size_m,
+                                              std::string_view size_field);
 
 }  // namespace lidarclust::detail
