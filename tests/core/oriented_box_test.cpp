@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace lidarclust {
 namespace {
@@ -157,6 +160,124 @@ TEST(FitOrientedBox, DegenerateInputs) {
   EXPECT_NEAR(square.size_m.x(), 1.0F, 1e-6F);
   EXPECT_NEAR(square.size_m.y(), 1.0F, 1e-6F);
   EXPECT_LT(std::fmod(std::abs(square.yaw_rad), kPi / 2), 1e-6);
+}
+
+using Vec2 = Eigen::Vector2d;
+
+double Cross2(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+// The hull by brute force: a -> b is a counter-clockwise edge when every point is strictly left
+// of it or on the closed segment [a, b]; the vertices are followed along these edges from the
+// lowest (x, y). Exact when the crosses are (small integer coordinates).
+std::vector<Vec2> BruteForceHull(const std::vector<Point3f>& points, const Vec2& mean) {
+  std::vector<Vec2> distinct;
+  for (const Point3f& p : points) distinct.push_back(p.head<2>().cast<double>() - mean);
+  std::sort(distinct.begin(), distinct.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  if (distinct.size() == 1) return distinct;
+  auto on_segment = [](const Vec2& a, const Vec2& b, const Vec2& p) {
+    return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
+           std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
+  };
+  const std::size_t n = distinct.size();
+  std::vector<std::size_t> next(n, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j) continue;
+      const bool edge = std::all_of(distinct.begin(), distinct.end(), [&](const Vec2& p) {
+        const double c = Cross2(distinct[i], distinct[j], p);
+        return c > 0.0 || (c == 0.0 && on_segment(distinct[i], distinct[j], p));
+      });
+      if (edge) {
+        EXPECT_EQ(next[i], n) << "two edges leave vertex " << i;
+        next[i] = j;
+      }
+    }
+  }
+  std::vector<Vec2> hull;
+  std::size_t v = 0;
+  do {
+    hull.push_back(distinct[v]);
+    v = next[v];
+  } while (v != 0 && v != n && hull.size() <= n);
+  EXPECT_NE(v, n) << "the brute-force hull is not a cycle";
+  return hull;
+}
+
+void ExpectHull(const std::vector<Point3f>& points, const Vec2& mean, const std::string& what) {
+  const std::vector<Vec2> hull = detail::FootprintHull(points, mean);
+  const std::vector<Vec2> expected = BruteForceHull(points, mean);
+  ASSERT_EQ(hull.size(), expected.size()) << what;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    ASSERT_EQ(hull[i], expected[i]) << what << " vertex " << i;
+  }
+}
+
+TEST(FootprintHull, MatchesBruteForceOnIntegerPoints) {
+  // Small integer coordinates: exact crosses, many duplicates and collinear points.
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 1 + trial % 60;
+    const int range = 1 + trial % 7;
+    std::uniform_int_distribution<int> coord(-range, range);
+    std::vector<Point3f> points;
+    for (int i = 0; i < n; ++i) {
+      const auto t = static_cast<float>(coord(rng));
+      if (trial % 5 == 1) {
+        points.emplace_back(t, 2 * t - 1, 0.0F);  // one line
+      } else if (trial % 5 == 2) {
+        points.emplace_back(3.0F, t, 0.0F);  // a vertical line
+      } else {
+        points.emplace_back(t, static_cast<float>(coord(rng)), static_cast<float>(i));
+      }
+    }
+    ExpectHull(points, Vec2::Zero(), "trial " + std::to_string(trial));
+  }
+}
+
+TEST(FootprintHull, MatchesBruteForceOnRandomPoints) {
+  std::mt19937_64 rng(9);
+  std::normal_distribution<float> noise(0.0F, 1.0F);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<Point3f> points;
+    const Point3f offset(20.0F * noise(rng), 20.0F * noise(rng), 0.0F);
+    for (int i = 0; i < 5 + trial * 3; ++i) {
+      points.push_back(offset + Point3f((1 + trial % 4) * noise(rng), noise(rng), 0.0F));
+    }
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Point3f& p : points) mean += p.cast<double>();
+    mean /= static_cast<double>(points.size());
+    ExpectHull(points, mean.head<2>(), "trial " + std::to_string(trial));
+  }
+}
+
+TEST(FootprintHull, DegenerateInputs) {
+  ExpectHull({{1, 2, 0}}, Vec2::Zero(), "one point");
+  ExpectHull({{1, 2, 0}, {1, 2, 5}, {1, 2, 1}}, Vec2::Zero(), "one point thrice");
+  ExpectHull({{1, 2, 0}, {-1, 2, 0}}, Vec2::Zero(), "two points");
+  ExpectHull({{0, 0, 0}, {-0.0F, 1, 0}, {0, -0.0F, 0}, {-0.0F, -0.0F, 0}, {1, 1, 0}}, Vec2::Zero(),
+             "signed zeros");
+  std::vector<Point3f> line;
+  for (int i = 0; i < 20; ++i) line.emplace_back(static_cast<float>(i % 7), 0.0F, 0.0F);
+  ExpectHull(line, Vec2(1, 1), "collinear, repeated");
+  std::vector<Point3f> square;
+  for (int i = 0; i <= 4; ++i) {
+    for (int j = 0; j <= 4; ++j)
+      square.emplace_back(static_cast<float>(i), static_cast<float>(j), 0);
+  }
+  ExpectHull(square, Vec2(2, 2), "a grid, collinear points on every side");
+  // Distinct floats that the centring rounds to the same doubles: tiny x beside a mean of 50,
+  // their y decreasing as x increases (the floats' order is not the doubles' order).
+  std::vector<Point3f> tiny;
+  for (int i = 0; i < 12; ++i) {
+    tiny.emplace_back(1e-30F * static_cast<float>(i + 1), static_cast<float>(12 - i), 0.0F);
+    tiny.emplace_back(static_cast<float>(i % 3), static_cast<float>(i), 0.0F);
+  }
+  ExpectHull(tiny, Vec2(50, 0), "ties made by the centring");
 }
 
 TEST(FitOrientedBox, FarFromTheOrigin) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -11,59 +12,75 @@
 namespace lidarclust {
 namespace {
 
-// The points of each cluster id, contiguous: members[offset[id] .. offset[id + 1]) (a counting
-// sort of the point indices by label, point order kept within a cluster).
-struct ClusterMembers {
+// The points of each cluster id, contiguous: points[offset[id] .. offset[id + 1]) (a counting
+// sort of the points by label, point order kept within a cluster), so that each cluster's
+// passes read one contiguous run instead of gathering from the cloud.
+struct ClusterPoints {
   std::vector<std::size_t> offset;
-  Indices members;
+  std::vector<Point3f> points;
 
   [[nodiscard]] std::size_t Count(std::size_t id) const { return offset[id + 1] - offset[id]; }
+  [[nodiscard]] std::span<const Point3f> Of(std::size_t id) const {
+    return {points.data() + offset[id], Count(id)};
+  }
 };
 
-ClusterMembers GroupByCluster(const Labels& labels, std::size_t num_ids) {
-  ClusterMembers groups;
+ClusterPoints GroupByCluster(const PointCloud& cloud, const Labels& labels, std::size_t num_ids) {
+  ClusterPoints groups;
   groups.offset.assign(num_ids + 1, 0);
   for (const auto label : labels) {
     if (label >= 0) ++groups.offset[static_cast<std::size_t>(label) + 1];
   }
   std::partial_sum(groups.offset.begin(), groups.offset.end(), groups.offset.begin());
-  groups.members.resize(groups.offset[num_ids]);
+  groups.points.resize(groups.offset[num_ids]);
   std::vector<std::size_t> cursor(groups.offset.begin(), groups.offset.end() - 1);
   for (std::size_t i = 0; i < labels.size(); ++i) {
-    if (labels[i] >= 0) {
-      groups.members[cursor[static_cast<std::size_t>(labels[i])]++] = static_cast<std::uint32_t>(i);
-    }
+    if (labels[i] >= 0)
+      groups.points[cursor[static_cast<std::size_t>(labels[i])]++] = cloud.points[i];
   }
   return groups;
 }
 
-Eigen::Vector3d Centroid(const PointCloud& cloud, const ClusterMembers& groups, std::size_t id) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (std::size_t k = groups.offset[id]; k < groups.offset[id + 1]; ++k) {
-    sum += cloud.points[groups.members[k]].cast<double>();
-  }
-  return sum / static_cast<double>(groups.Count(id));
-}
-
-// The stable order of the clusters: the old id of each new id, and the centroid of each old id.
-struct Ranking {
-  std::vector<std::size_t> old_id;
-  std::vector<Eigen::Vector3d> centroid;
+// The centroid (summed in double in point order) and the axis-aligned bounds of one cluster, in
+// one pass over its points.
+struct Moments {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Aabb aabb;
 };
 
-Ranking Rank(const PointCloud& cloud, const ClusterMembers& groups, std::size_t num_ids) {
+Moments MomentsOf(std::span<const Point3f> points) {
+  Moments m;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  m.aabb.min_m = points.front();
+  m.aabb.max_m = points.front();
+  for (const Point3f& p : points) {
+    sum += p.cast<double>();
+    m.aabb.min_m = m.aabb.min_m.cwiseMin(p);
+    m.aabb.max_m = m.aabb.max_m.cwiseMax(p);
+  }
+  m.centroid = sum / static_cast<double>(points.size());
+  return m;
+}
+
+// The stable order of the clusters: the old id of each new id, and the moments of each old id.
+struct Ranking {
+  std::vector<std::size_t> old_id;
+  std::vector<Moments> moments;
+};
+
+Ranking Rank(const ClusterPoints& groups, std::size_t num_ids) {
   struct Order {
     std::size_t count;
     Eigen::Vector3d centroid;
     std::size_t old_id;
   };
   Ranking ranking;
-  ranking.centroid.assign(num_ids, Eigen::Vector3d::Zero());
+  ranking.moments.resize(num_ids);
   std::vector<Order> order;
   for (std::size_t id = 0; id < num_ids; ++id) {
     if (groups.Count(id) == 0) continue;
-    ranking.centroid[id] = Centroid(cloud, groups, id);
-    order.push_back({groups.Count(id), ranking.centroid[id], id});
+    ranking.moments[id] = MomentsOf(groups.Of(id));
+    order.push_back({groups.Count(id), ranking.moments[id].centroid, id});
   }
   std::sort(order.begin(), order.end(), [](const Order& a, const Order& b) {
     if (a.count != b.count) return a.count > b.count;
@@ -89,26 +106,17 @@ Labels Renumber(const Labels& labels, const Ranking& ranking, std::size_t num_id
   return out;
 }
 
-// The summary of the cluster of `id` made of the points of group `group`, about `centroid`.
-ClusterInfo Summarize(const PointCloud& cloud, const ClusterMembers& groups, std::size_t group,
-                      std::size_t id, const Eigen::Vector3d& centroid) {
+// The summary of the cluster of `id` made of `points` (finite, checked by the caller), with
+// their moments.
+ClusterInfo Summarize(std::span<const Point3f> points, std::size_t id, const Moments& moments) {
   ClusterInfo info;
   info.id = static_cast<std::int32_t>(id);
-  info.num_points = groups.Count(group);
-  std::vector<Point3f> points;
-  points.reserve(info.num_points);
-  for (std::size_t k = groups.offset[group]; k < groups.offset[group + 1]; ++k) {
-    points.push_back(cloud.points[groups.members[k]]);
-  }
-  info.centroid_m = centroid.cast<float>();
-  info.distance_m = static_cast<float>(centroid.norm());
-  info.aabb.min_m = points.front();
-  info.aabb.max_m = points.front();
-  for (const Point3f& p : points) {
-    info.aabb.min_m = info.aabb.min_m.cwiseMin(p);
-    info.aabb.max_m = info.aabb.max_m.cwiseMax(p);
-  }
-  info.obb = FitOrientedBox(points);
+  info.num_points = points.size();
+  info.centroid_m = moments.centroid.cast<float>();
+  info.distance_m = static_cast<float>(moments.centroid.norm());
+  info.aabb = moments.aabb;
+  info.obb = detail::FitOrientedBoxAbout(points, moments.centroid, moments.aabb.min_m.z(),
+                                         moments.aabb.max_m.z());
   return info;
 }
 
@@ -116,13 +124,13 @@ ClusterInfo Summarize(const PointCloud& cloud, const ClusterMembers& groups, std
 
 Labels RelabelStable(const PointCloud& cloud, const Labels& labels) {
   const std::size_t num_ids = detail::CheckLabels(cloud, labels, "RelabelStable");
-  const ClusterMembers groups = GroupByCluster(labels, num_ids);
-  return Renumber(labels, Rank(cloud, groups, num_ids), num_ids);
+  const ClusterPoints groups = GroupByCluster(cloud, labels, num_ids);
+  return Renumber(labels, Rank(groups, num_ids), num_ids);
 }
 
 std::vector<ClusterInfo> SummarizeClusters(const PointCloud& cloud, const Labels& labels) {
   const std::size_t num_ids = detail::CheckLabels(cloud, labels, "SummarizeClusters");
-  const ClusterMembers groups = GroupByCluster(labels, num_ids);
+  const ClusterPoints groups = GroupByCluster(cloud, labels, num_ids);
   for (std::size_t id = 0; id < num_ids; ++id) {
     if (groups.Count(id) == 0) {
       throw std::invalid_argument("SummarizeClusters: cluster id " + std::to_string(id) +
@@ -133,15 +141,15 @@ std::vector<ClusterInfo> SummarizeClusters(const PointCloud& cloud, const Labels
   std::vector<ClusterInfo> infos(num_ids);
   // One task per cluster, each writing only its own entry: independent of the thread count.
   parallel::ParallelForEach(0, num_ids, [&](std::size_t id) {
-    infos[id] = Summarize(cloud, groups, id, id, Centroid(cloud, groups, id));
+    infos[id] = Summarize(groups.Of(id), id, MomentsOf(groups.Of(id)));
   });
   return infos;
 }
 
 StableClusters RelabelAndSummarize(const PointCloud& cloud, const Labels& labels) {
   const std::size_t num_ids = detail::CheckLabels(cloud, labels, "RelabelStable");
-  const ClusterMembers groups = GroupByCluster(labels, num_ids);
-  const Ranking ranking = Rank(cloud, groups, num_ids);
+  const ClusterPoints groups = GroupByCluster(cloud, labels, num_ids);
+  const Ranking ranking = Rank(groups, num_ids);
   StableClusters out;
   out.labels = Renumber(labels, ranking, num_ids);
   // The points of new id r are those of old id ranking.old_id[r], in the same (cloud) order,
@@ -149,7 +157,7 @@ StableClusters RelabelAndSummarize(const PointCloud& cloud, const Labels& labels
   out.clusters.resize(ranking.old_id.size());
   parallel::ParallelForEach(0, out.clusters.size(), [&](std::size_t id) {
     const std::size_t group = ranking.old_id[id];
-    out.clusters[id] = Summarize(cloud, groups, group, id, ranking.centroid[group]);
+    out.clusters[id] = Summarize(groups.Of(group), id, ranking.moments[group]);
   });
   return out;
 }

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -17,14 +19,55 @@ double Cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-// Akl-Toussaint heuristic: drops the points strictly inside the quadrilateral of the extreme
-// points in x and y, which cannot be hull vertices; a dense cluster keeps only a few points for
-// the O(m log m) sort of the hull.
-void DropInterior(std::vector<Vec2>& points) {
-  if (points.size() < 8) return;
-  std::array<Vec2, 4> corner{points[0], points[0], points[0],
-                             points[0]};  // left, bottom, right, top
-  for (const Vec2& p : points) {
+// The hull's sort runs on one uint64 per point, x's bits then y's, each float mapped to a
+// uint32 of the same order (negative floats: all bits flipped; others: the sign bit set): a
+// sort of integers instead of a comparator on pairs of doubles, about half of the work of
+// the box fit before. The doubles are made from the floats after the sort.
+std::uint32_t OrderKey(float f) {
+  const auto bits = std::bit_cast<std::uint32_t>(f);
+  return (bits & 0x80000000U) != 0 ? ~bits : bits | 0x80000000U;
+}
+
+float FromOrderKey(std::uint32_t key) {
+  return std::bit_cast<float>((key & 0x80000000U) != 0 ? key & 0x7FFFFFFFU : ~key);
+}
+
+std::uint64_t PackKey(const Point3f& p) {
+  return (static_cast<std::uint64_t>(OrderKey(p.x())) << 32U) | OrderKey(p.y());
+}
+
+Vec2 Centered(const Point3f& p, const Vec2& mean) { return p.head<2>().cast<double>() - mean; }
+
+bool LessXY(const Vec2& a, const Vec2& b) {
+  return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+}
+
+// Buffers reused by the fits of one thread: no fresh allocation per cluster.
+struct HullScratch {
+  std::vector<std::uint64_t> keys;
+  std::vector<Vec2> sorted;
+};
+
+HullScratch& Scratch() {
+  thread_local HullScratch scratch;
+  return scratch;
+}
+
+// The sort keys of the points that may be hull vertices. Akl-Toussaint heuristic: drops the
+// points strictly inside the quadrilateral of the extreme points in x and y (of the centred
+// doubles, first extreme in point order), which cannot be hull vertices; a dense cluster keeps
+// only a few points for the O(m log m) sort of the hull.
+void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
+                   std::vector<std::uint64_t>& keys) {
+  keys.clear();
+  if (points.size() < 8) {
+    for (const Point3f& p : points) keys.push_back(PackKey(p));
+    return;
+  }
+  const Vec2 first = Centered(points[0], mean);
+  std::array<Vec2, 4> corner{first, first, first, first};  // left, bottom, right, top
+  for (const Point3f& q : points) {
+    const Vec2 p = Centered(q, mean);
     if (p.x() < corner[0].x()) corner[0] = p;
     if (p.y() < corner[1].y()) corner[1] = p;
     if (p.x() > corner[2].x()) corner[2] = p;
@@ -42,17 +85,32 @@ void DropInterior(std::vector<Vec2>& points) {
     }
     return true;
   };
-  points.erase(std::remove_if(points.begin(), points.end(), strictly_inside), points.end());
+  for (const Point3f& q : points) {
+    if (!strictly_inside(Centered(q, mean))) keys.push_back(PackKey(q));
+  }
 }
 
-// Andrew's monotone chain: the convex hull counter-clockwise, without collinear points, starting
-// at the lowest (x, y). Reorders `points`.
-std::vector<Vec2> ConvexHull(std::vector<Vec2>& points) {
-  DropInterior(points);
-  std::sort(points.begin(), points.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  points.erase(std::unique(points.begin(), points.end()), points.end());
+// The candidates as centred doubles in increasing (x, y), without repeats. The keys' order is
+// the floats' (x, y) order; the rounding of the centring can only make neighbours equal, so the
+// doubles are almost always in order too: checked, and sorted by doubles in the rare case not.
+void SortedCandidates(std::vector<std::uint64_t>& keys, const Vec2& mean,
+                      std::vector<Vec2>& sorted) {
+  std::sort(keys.begin(), keys.end());
+  sorted.resize(keys.size());
+  bool in_order = true;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const Point3f p(FromOrderKey(static_cast<std::uint32_t>(keys[i] >> 32U)),
+                    FromOrderKey(static_cast<std::uint32_t>(keys[i])), 0.0F);
+    sorted[i] = Centered(p, mean);
+    if (i > 0 && LessXY(sorted[i], sorted[i - 1])) in_order = false;
+  }
+  if (!in_order) std::sort(sorted.begin(), sorted.end(), LessXY);
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+}
+
+// Andrew's monotone chain over points sorted by (x, y) without repeats: the convex hull
+// counter-clockwise, without collinear points, starting at the lowest (x, y).
+std::vector<Vec2> MonotoneChain(const std::vector<Vec2>& points) {
   if (points.size() < 3) return points;
   std::vector<Vec2> hull(2 * points.size());
   std::size_t k = 0;
@@ -137,11 +195,21 @@ OrientedBox FitOrientedBox(const std::vector<Point3f>& points) {
     z_max = std::max(z_max, static_cast<double>(p.z()));
   }
   mean /= static_cast<double>(points.size());
-  std::vector<Vec2> flat(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    flat[i] = points[i].head<2>().cast<double>() - mean.head<2>();
-  }
-  const std::vector<Vec2> hull = ConvexHull(flat);
+  return detail::FitOrientedBoxAbout(points, mean, z_min, z_max);
+}
+
+namespace detail {
+
+std::vector<Vec2> FootprintHull(std::span<const Point3f> points, const Vec2& mean_xy) {
+  HullScratch& scratch = Scratch();
+  CandidateKeys(points, mean_xy, scratch.keys);
+  SortedCandidates(scratch.keys, mean_xy, scratch.sorted);
+  return MonotoneChain(scratch.sorted);
+}
+
+OrientedBox FitOrientedBoxAbout(std::span<const Point3f> points, const Eigen::Vector3d& mean,
+                                double z_min, double z_max) {
+  const std::vector<Vec2> hull = FootprintHull(points, mean.head<2>());
   Rectangle r;  // one distinct point: u = +x, extents 0 about it
   if (hull.size() == 1) {
     r = {Vec2::UnitX(), hull[0].x(), hull[0].x(), hull[0].y(), hull[0].y()};
@@ -172,4 +240,5 @@ OrientedBox FitOrientedBox(const std::vector<Point3f>& points) {
   return box;
 }
 
+}  // namespace detail
 }  // namespace lidarclust

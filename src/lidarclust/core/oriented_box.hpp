@@ -3,6 +3,7 @@
 /// (Freeman & Shapira 1975: it has a side on a hull edge), found by rotating calipers
 /// (Toussaint 1983), extended over the points' height.
 
+#include <span>
 #include <vector>
 
 #include "lidarclust/core/point_cloud.hpp"
@@ -27,5 +28,22 @@ struct OrientedBox {
 /// line. Computed in double about the points' mean. Throws std::invalid_argument for no points
 /// or a non-finite point.
 [[nodiscard]] OrientedBox FitOrientedBox(const std::vector<Point3f>& points);
+
+namespace detail {
+
+/// FitOrientedBox of non-empty finite points, given their mean (summed in double in point order,
+/// divided by the count) and their lowest and highest z: the unchecked core, for callers that
+/// checked the points and have these already (SummarizeClusters).
+[[nodiscard]] OrientedBox FitOrientedBoxAbout(std::span<const Point3f> points,
+                                              const Eigen::Vector3d& mean, double z_min,
+                                              double z_max);
+
+/// The convex hull of the points' (x, y) minus mean_xy, in double: counter-clockwise, without
+/// collinear or repeated vertices, from the lowest (x, y); one or two vertices when the points
+/// are one or collinear. The points must be finite and not empty.
+[[nodiscard]] std::vector<Eigen::Vector2d> FootprintHull(std::span<const Point3f> points,
+                                                         const Eigen::Vector2d& mean_xy);
+
+}  // namespace detail
 
 }  // namespace lidarclust
