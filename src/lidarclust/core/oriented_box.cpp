@@ -45,6 +45,7 @@ bool LessXY(const Vec2& a, const Vec2& b) {
 // Buffers reused by the fits of one thread: no fresh allocation per cluster.
 struct HullScratch {
   std::vector<std::uint64_t> keys;
+  std::vector<std::uint64_t> buffer;
   std::vector<Vec2> sorted;
 };
 
@@ -53,10 +54,12 @@ HullScratch& Scratch() {
   return scratch;
 }
 
-// The sort keys of the points that may be hull vertices. Akl-Toussaint heuristic: drops the
-// points strictly inside the quadrilateral of the extreme points in x and y (of the centred
-// doubles, first extreme in point order), which cannot be hull vertices; a dense cluster keeps
-// only a few points for the O(m log m) sort of the hull.
+// The sort keys of the points that may be hull vertices. Akl-Toussaint heuristic with eight
+// directions: the points extreme in x, y, x + y and x - y (of the centred doubles, the first
+// extreme in point order) are on the hull in counter-clockwise order, so a point strictly left of
+// every edge of their octagon is strictly inside the hull and cannot be a vertex. A dense cluster
+// keeps only a few points for the sort; of the 70,000 clustered points of KITTI 000008, the
+// octagon drops more than the four-point quadrilateral did.
 void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
                    std::vector<std::uint64_t>& keys) {
   keys.clear();
@@ -64,23 +67,42 @@ void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
     for (const Point3f& p : points) keys.push_back(PackKey(p));
     return;
   }
-  const Vec2 first = Centered(points[0], mean);
-  std::array<Vec2, 4> corner{first, first, first, first};  // left, bottom, right, top
-  for (const Point3f& q : points) {
-    const Vec2 p = Centered(q, mean);
-    if (p.x() < corner[0].x()) corner[0] = p;
-    if (p.y() < corner[1].y()) corner[1] = p;
-    if (p.x() > corner[2].x()) corner[2] = p;
-    if (p.y() > corner[3].y()) corner[3] = p;
+  // Counter-clockwise: min x, min x + y, min y, max x - y, max x, max x + y, max y, min x - y.
+  std::array<std::size_t, 8> extreme{};  // the index of each corner's point
+  std::array<double, 8> best;
+  best.fill(-std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec2 p = Centered(points[i], mean);
+    const double sum = p.x() + p.y();
+    const double diff = p.x() - p.y();
+    const std::array<double, 8> value{-p.x(), -sum, -p.y(), diff, p.x(), sum, p.y(), -diff};
+    for (std::size_t k = 0; k < 8; ++k) {
+      if (value[k] > best[k]) {
+        best[k] = value[k];
+        extreme[k] = i;
+      }
+    }
   }
-  // Cross(corner[k], corner[k + 1], p) with the edge's differences taken once (the same
-  // operations in the same order, so the same values).
-  std::array<Vec2, 4> edge;
-  for (int k = 0; k < 4; ++k) edge[k] = corner[(k + 1) % 4] - corner[k];
+  std::array<Vec2, 8> corner;
+  for (std::size_t k = 0; k < 8; ++k) corner[k] = Centered(points[extreme[k]], mean);
+  // The octagon's corners without repeats (several directions often share one point): a
+  // zero-length edge would hold every point on its line.
+  std::array<Vec2, 8> vertex;
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < 8; ++k) {
+    if (m == 0 || corner[k] != vertex[m - 1]) vertex[m++] = corner[k];
+  }
+  while (m > 1 && vertex[m - 1] == vertex[0]) --m;
+  if (m < 3) {
+    for (const Point3f& p : points) keys.push_back(PackKey(p));
+    return;
+  }
+  std::array<Vec2, 8> edge;
+  for (std::size_t k = 0; k < m; ++k) edge[k] = vertex[k + 1 == m ? 0 : k + 1] - vertex[k];
   auto strictly_inside = [&](const Vec2& p) {
-    for (int k = 0; k < 4; ++k) {
+    for (std::size_t k = 0; k < m; ++k) {
       const double cross =
-          edge[k].x() * (p.y() - corner[k].y()) - edge[k].y() * (p.x() - corner[k].x());
+          edge[k].x() * (p.y() - vertex[k].y()) - edge[k].y() * (p.x() - vertex[k].x());
       if (cross <= 0.0) return false;
     }
     return true;
@@ -90,12 +112,41 @@ void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
   }
 }
 
+// Sorts the keys: a least-significant-digit radix sort of 8-bit digits, the digits that all keys
+// share skipped (a cluster's points share the sign, exponent and leading mantissa bits); small
+// inputs by std::sort.
+void RadixSort(std::vector<std::uint64_t>& keys, std::vector<std::uint64_t>& buffer) {
+  constexpr std::size_t kMinRadix = 64;
+  const std::size_t n = keys.size();
+  if (n < kMinRadix) {
+    std::sort(keys.begin(), keys.end());
+    return;
+  }
+  std::array<std::array<std::uint32_t, 256>, 8> count{};
+  for (const std::uint64_t key : keys) {
+    for (std::size_t d = 0; d < 8; ++d) ++count[d][(key >> (8 * d)) & 0xFFU];
+  }
+  buffer.resize(n);
+  for (std::size_t d = 0; d < 8; ++d) {
+    const unsigned shift = 8 * d;
+    if (count[d][(keys[0] >> shift) & 0xFFU] == n) continue;  // one digit value: order kept
+    std::uint32_t offset = 0;
+    for (std::uint32_t& c : count[d]) {
+      const std::uint32_t here = c;
+      c = offset;
+      offset += here;
+    }
+    for (const std::uint64_t key : keys) buffer[count[d][(key >> shift) & 0xFFU]++] = key;
+    keys.swap(buffer);
+  }
+}
+
 // The candidates as centred doubles in increasing (x, y), without repeats. The keys' order is
 // the floats' (x, y) order; the rounding of the centring can only make neighbours equal, so the
 // doubles are almost always in order too: checked, and sorted by doubles in the rare case not.
 void SortedCandidates(std::vector<std::uint64_t>& keys, const Vec2& mean,
-                      std::vector<Vec2>& sorted) {
-  std::sort(keys.begin(), keys.end());
+                      std::vector<std::uint64_t>& buffer, std::vector<Vec2>& sorted) {
+  RadixSort(keys, buffer);
   sorted.resize(keys.size());
   bool in_order = true;
   for (std::size_t i = 0; i < keys.size(); ++i) {
@@ -203,7 +254,7 @@ namespace detail {
 std::vector<Vec2> FootprintHull(std::span<const Point3f> points, const Vec2& mean_xy) {
   HullScratch& scratch = Scratch();
   CandidateKeys(points, mean_xy, scratch.keys);
-  SortedCandidates(scratch.keys, mean_xy, scratch.sorted);
+  SortedCandidates(scratch.keys, mean_xy, scratch.buffer, scratch.sorted);
   return MonotoneChain(scratch.sorted);
 }
 
