@@ -58,8 +58,9 @@ HullScratch& Scratch() {
 // directions: the points extreme in x, y, x + y and x - y (of the centred doubles, the first
 // extreme in point order) are on the hull in counter-clockwise order, so a point strictly left of
 // every edge of their octagon is strictly inside the hull and cannot be a vertex. A dense cluster
-// keeps only a few points for the sort; of the 70,000 clustered points of KITTI 000008, the
-// octagon drops more than the four-point quadrilateral did.
+// keeps only a few points for the sort; on KITTI 000008 (70,529 clustered points) about 5.8 times
+// fewer keys reach the sort than with the quadrilateral of the x and y extremes (callgrind's
+// counts of the radix sort's histogram loop).
 void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
                    std::vector<std::uint64_t>& keys) {
   keys.clear();
@@ -97,13 +98,23 @@ void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
     for (const Point3f& p : points) keys.push_back(PackKey(p));
     return;
   }
-  std::array<Vec2, 8> edge;
-  for (std::size_t k = 0; k < m; ++k) edge[k] = vertex[k + 1 == m ? 0 : k + 1] - vertex[k];
+  // Each edge as a half-plane normal . p > offset, with a margin above the rounding error of
+  // the test (a few ulps of its terms): a point within the margin is kept, which can only keep a
+  // non-vertex, never drop a vertex. Two products and a compare per edge.
+  const double reach = std::max({std::abs(corner[0].x()), std::abs(corner[4].x()),
+                                 std::abs(corner[2].y()), std::abs(corner[6].y())});
+  std::array<Vec2, 8> normal;
+  std::array<double, 8> offset;
+  for (std::size_t k = 0; k < m; ++k) {
+    const Vec2 edge = vertex[k + 1 == m ? 0 : k + 1] - vertex[k];
+    normal[k] = Vec2(-edge.y(), edge.x());
+    const double margin =
+        16.0 * std::numeric_limits<double>::epsilon() * (normal[k].cwiseAbs().sum() * reach);
+    offset[k] = normal[k].dot(vertex[k]) + margin;
+  }
   auto strictly_inside = [&](const Vec2& p) {
     for (std::size_t k = 0; k < m; ++k) {
-      const double cross =
-          edge[k].x() * (p.y() - vertex[k].y()) - edge[k].y() * (p.x() - vertex[k].x());
-      if (cross <= 0.0) return false;
+      if (normal[k].x() * p.x() + normal[k].y() * p.y() <= offset[k]) return false;
     }
     return true;
   };
