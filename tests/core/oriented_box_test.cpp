@@ -173,6 +173,7 @@ double Cross2(const Vec2& o, const Vec2& a, const Vec2& b) {
 // lowest (x, y). Exact when the crosses are (small integer coordinates).
 std::vector<Vec2> BruteForceHull(const std::vector<Point3f>& points, const Vec2& mean) {
   std::vector<Vec2> distinct;
+  distinct.reserve(points.size());
   for (const Point3f& p : points) distinct.push_back(p.head<2>().cast<double>() - mean);
   std::sort(distinct.begin(), distinct.end(), [](const Vec2& a, const Vec2& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
@@ -244,8 +245,10 @@ TEST(FootprintHull, MatchesBruteForceOnRandomPoints) {
   std::normal_distribution<float> noise(0.0F, 1.0F);
   for (int trial = 0; trial < 40; ++trial) {
     std::vector<Point3f> points;
+    const int n = 5 + trial * 3;
+    points.reserve(static_cast<std::size_t>(n));
     const Point3f offset(20.0F * noise(rng), 20.0F * noise(rng), 0.0F);
-    for (int i = 0; i < 5 + trial * 3; ++i) {
+    for (int i = 0; i < n; ++i) {
       points.push_back(offset + Point3f((1 + trial % 4) * noise(rng), noise(rng), 0.0F));
     }
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -255,6 +258,33 @@ TEST(FootprintHull, MatchesBruteForceOnRandomPoints) {
   }
 }
 
+TEST(FootprintHull, MatchesBruteForceOnLargeInputs) {
+  // Enough points for the octagon filter and the radix sort (64 keys or more) to run.
+  std::mt19937_64 rng(17);
+  std::uniform_int_distribution<int> coord(-1000, 1000);
+  for (int trial = 0; trial < 4; ++trial) {
+    std::vector<Point3f> points;
+    for (int i = 0; i < 300; ++i) {
+      const auto x = static_cast<float>(coord(rng));
+      // Blobs, a thin wall and an L shape (the clusters of a scan).
+      const auto y = trial == 0   ? static_cast<float>(coord(rng))
+                     : trial == 1 ? x / 8 + static_cast<float>(coord(rng) % 3)
+                                  : (i % 2 == 0 ? static_cast<float>(coord(rng) % 4) : x);
+      points.emplace_back(trial == 3 && i % 2 == 0 ? std::abs(x) : x, y, 0.0F);
+    }
+    ExpectHull(points, Vec2::Zero(), "trial " + std::to_string(trial));
+  }
+  std::vector<Point3f> circle;  // every point a vertex
+  for (int i = 0; i < 200; ++i) {
+    const double a = 2 * kPi * i / 200;
+    circle.emplace_back(static_cast<float>(10 * std::cos(a)), static_cast<float>(10 * std::sin(a)),
+                        0.0F);
+  }
+  const std::vector<Vec2> hull = detail::FootprintHull(circle, Vec2::Zero());
+  EXPECT_EQ(hull.size(), circle.size());
+  ExpectHull(circle, Vec2::Zero(), "circle");
+}
+
 TEST(FootprintHull, DegenerateInputs) {
   ExpectHull({{1, 2, 0}}, Vec2::Zero(), "one point");
   ExpectHull({{1, 2, 0}, {1, 2, 5}, {1, 2, 1}}, Vec2::Zero(), "one point thrice");
@@ -262,6 +292,7 @@ TEST(FootprintHull, DegenerateInputs) {
   ExpectHull({{0, 0, 0}, {-0.0F, 1, 0}, {0, -0.0F, 0}, {-0.0F, -0.0F, 0}, {1, 1, 0}}, Vec2::Zero(),
              "signed zeros");
   std::vector<Point3f> line;
+  line.reserve(20);
   for (int i = 0; i < 20; ++i) line.emplace_back(static_cast<float>(i % 7), 0.0F, 0.0F);
   ExpectHull(line, Vec2(1, 1), "collinear, repeated");
   std::vector<Point3f> square;
