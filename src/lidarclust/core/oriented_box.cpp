@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -17,42 +19,160 @@ double Cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-// Akl-Toussaint heuristic: drops the points strictly inside the quadrilateral of the extreme
-// points in x and y, which cannot be hull vertices; a dense cluster keeps only a few points for
-// the O(m log m) sort of the hull.
-void DropInterior(std::vector<Vec2>& points) {
-  if (points.size() < 8) return;
-  std::array<Vec2, 4> corner{points[0], points[0], points[0],
-                             points[0]};  // left, bottom, right, top
-  for (const Vec2& p : points) {
-    if (p.x() < corner[0].x()) corner[0] = p;
-    if (p.y() < corner[1].y()) corner[1] = p;
-    if (p.x() > corner[2].x()) corner[2] = p;
-    if (p.y() > corner[3].y()) corner[3] = p;
+// The hull's sort runs on one uint64 per point, x's bits then y's, each float mapped to a
+// uint32 of the same order (negative floats: all bits flipped; others: the sign bit set): a
+// sort of integers instead of a comparator on pairs of doubles, about half of the work of
+// the box fit before. The doubles are made from the floats after the sort.
+std::uint32_t OrderKey(float f) {
+  const auto bits = std::bit_cast<std::uint32_t>(f);
+  return (bits & 0x80000000U) != 0 ? ~bits : bits | 0x80000000U;
+}
+
+float FromOrderKey(std::uint32_t key) {
+  return std::bit_cast<float>((key & 0x80000000U) != 0 ? key & 0x7FFFFFFFU : ~key);
+}
+
+std::uint64_t PackKey(const Point3f& p) {
+  return (static_cast<std::uint64_t>(OrderKey(p.x())) << 32U) | OrderKey(p.y());
+}
+
+Vec2 Centered(const Point3f& p, const Vec2& mean) { return p.head<2>().cast<double>() - mean; }
+
+bool LessXY(const Vec2& a, const Vec2& b) {
+  return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+}
+
+// Buffers reused by the fits of one thread: no fresh allocation per cluster.
+struct HullScratch {
+  std::vector<std::uint64_t> keys;
+  std::vector<std::uint64_t> buffer;
+  std::vector<Vec2> sorted;
+};
+
+HullScratch& Scratch() {
+  thread_local HullScratch scratch;
+  return scratch;
+}
+
+// The sort keys of the points that may be hull vertices. Akl-Toussaint heuristic with eight
+// directions: the points extreme in x, y, x + y and x - y (of the centred doubles, the first
+// extreme in point order) are on the hull in counter-clockwise order, so a point strictly left of
+// every edge of their octagon is strictly inside the hull and cannot be a vertex. A dense cluster
+// keeps only a few points for the sort; on KITTI 000008 (70,529 clustered points) about 5.8 times
+// fewer keys reach the sort than with the quadrilateral of the x and y extremes (callgrind's
+// counts of the radix sort's histogram loop).
+void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
+                   std::vector<std::uint64_t>& keys) {
+  keys.clear();
+  if (points.size() < 8) {
+    for (const Point3f& p : points) keys.push_back(PackKey(p));
+    return;
   }
-  // Cross(corner[k], corner[k + 1], p) with the edge's differences taken once (the same
-  // operations in the same order, so the same values).
-  std::array<Vec2, 4> edge;
-  for (int k = 0; k < 4; ++k) edge[k] = corner[(k + 1) % 4] - corner[k];
+  // Counter-clockwise: min x, min x + y, min y, max x - y, max x, max x + y, max y, min x - y.
+  std::array<std::size_t, 8> extreme{};  // the index of each corner's point
+  std::array<double, 8> best;
+  best.fill(-std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec2 p = Centered(points[i], mean);
+    const double sum = p.x() + p.y();
+    const double diff = p.x() - p.y();
+    const std::array<double, 8> value{-p.x(), -sum, -p.y(), diff, p.x(), sum, p.y(), -diff};
+    for (std::size_t k = 0; k < 8; ++k) {
+      if (value[k] > best[k]) {
+        best[k] = value[k];
+        extreme[k] = i;
+      }
+    }
+  }
+  std::array<Vec2, 8> corner;
+  for (std::size_t k = 0; k < 8; ++k) corner[k] = Centered(points[extreme[k]], mean);
+  // The octagon's corners without repeats (several directions often share one point): a
+  // zero-length edge would hold every point on its line.
+  std::array<Vec2, 8> vertex;
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < 8; ++k) {
+    if (m == 0 || corner[k] != vertex[m - 1]) vertex[m++] = corner[k];
+  }
+  while (m > 1 && vertex[m - 1] == vertex[0]) --m;
+  if (m < 3) {
+    for (const Point3f& p : points) keys.push_back(PackKey(p));
+    return;
+  }
+  // Each edge as a half-plane normal . p > offset, with a margin above the rounding error of
+  // the test (a few ulps of its terms): a point within the margin is kept, which can only keep a
+  // non-vertex, never drop a vertex. Two products and a compare per edge.
+  const double reach = std::max({std::abs(corner[0].x()), std::abs(corner[4].x()),
+                                 std::abs(corner[2].y()), std::abs(corner[6].y())});
+  std::array<Vec2, 8> normal;
+  std::array<double, 8> offset;
+  for (std::size_t k = 0; k < m; ++k) {
+    const Vec2 edge = vertex[k + 1 == m ? 0 : k + 1] - vertex[k];
+    normal[k] = Vec2(-edge.y(), edge.x());
+    const double margin =
+        16.0 * std::numeric_limits<double>::epsilon() * (normal[k].cwiseAbs().sum() * reach);
+    offset[k] = normal[k].dot(vertex[k]) + margin;
+  }
   auto strictly_inside = [&](const Vec2& p) {
-    for (int k = 0; k < 4; ++k) {
-      const double cross =
-          edge[k].x() * (p.y() - corner[k].y()) - edge[k].y() * (p.x() - corner[k].x());
-      if (cross <= 0.0) return false;
+    for (std::size_t k = 0; k < m; ++k) {
+      if (normal[k].x() * p.x() + normal[k].y() * p.y() <= offset[k]) return false;
     }
     return true;
   };
-  points.erase(std::remove_if(points.begin(), points.end(), strictly_inside), points.end());
+  for (const Point3f& q : points) {
+    if (!strictly_inside(Centered(q, mean))) keys.push_back(PackKey(q));
+  }
 }
 
-// Andrew's monotone chain: the convex hull counter-clockwise, without collinear points, starting
-// at the lowest (x, y). Reorders `points`.
-std::vector<Vec2> ConvexHull(std::vector<Vec2>& points) {
-  DropInterior(points);
-  std::sort(points.begin(), points.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  points.erase(std::unique(points.begin(), points.end()), points.end());
+// Sorts the keys: a least-significant-digit radix sort of 8-bit digits, the digits that all keys
+// share skipped (a cluster's points share the sign, exponent and leading mantissa bits); small
+// inputs by std::sort.
+void RadixSort(std::vector<std::uint64_t>& keys, std::vector<std::uint64_t>& buffer) {
+  constexpr std::size_t kMinRadix = 64;
+  const std::size_t n = keys.size();
+  if (n < kMinRadix) {
+    std::sort(keys.begin(), keys.end());
+    return;
+  }
+  std::array<std::array<std::uint32_t, 256>, 8> count{};
+  for (const std::uint64_t key : keys) {
+    for (std::size_t d = 0; d < 8; ++d) ++count[d][(key >> (8 * d)) & 0xFFU];
+  }
+  buffer.resize(n);
+  for (std::size_t d = 0; d < 8; ++d) {
+    const unsigned shift = 8 * d;
+    if (count[d][(keys[0] >> shift) & 0xFFU] == n) continue;  // one digit value: order kept
+    std::uint32_t offset = 0;
+    for (std::uint32_t& c : count[d]) {
+      const std::uint32_t here = c;
+      c = offset;
+      offset += here;
+    }
+    for (const std::uint64_t key : keys) buffer[count[d][(key >> shift) & 0xFFU]++] = key;
+    keys.swap(buffer);
+  }
+}
+
+// The candidates as centred doubles in increasing (x, y), without repeats. The keys' order is
+// the floats' (x, y) order; the rounding of the centring can only make neighbours equal, so the
+// doubles are almost always in order too: checked, and sorted by doubles in the rare case not.
+void SortedCandidates(std::vector<std::uint64_t>& keys, const Vec2& mean,
+                      std::vector<std::uint64_t>& buffer, std::vector<Vec2>& sorted) {
+  RadixSort(keys, buffer);
+  sorted.resize(keys.size());
+  bool in_order = true;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const Point3f p(FromOrderKey(static_cast<std::uint32_t>(keys[i] >> 32U)),
+                    FromOrderKey(static_cast<std::uint32_t>(keys[i])), 0.0F);
+    sorted[i] = Centered(p, mean);
+    if (i > 0 && LessXY(sorted[i], sorted[i - 1])) in_order = false;
+  }
+  if (!in_order) std::sort(sorted.begin(), sorted.end(), LessXY);
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+}
+
+// Andrew's monotone chain over points sorted by (x, y) without repeats: the convex hull
+// counter-clockwise, without collinear points, starting at the lowest (x, y).
+std::vector<Vec2> MonotoneChain(const std::vector<Vec2>& points) {
   if (points.size() < 3) return points;
   std::vector<Vec2> hull(2 * points.size());
   std::size_t k = 0;
@@ -137,11 +257,21 @@ OrientedBox FitOrientedBox(const std::vector<Point3f>& points) {
     z_max = std::max(z_max, static_cast<double>(p.z()));
   }
   mean /= static_cast<double>(points.size());
-  std::vector<Vec2> flat(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    flat[i] = points[i].head<2>().cast<double>() - mean.head<2>();
-  }
-  const std::vector<Vec2> hull = ConvexHull(flat);
+  return detail::FitOrientedBoxAbout(points, mean, z_min, z_max);
+}
+
+namespace detail {
+
+std::vector<Vec2> FootprintHull(std::span<const Point3f> points, const Vec2& mean_xy) {
+  HullScratch& scratch = Scratch();
+  CandidateKeys(points, mean_xy, scratch.keys);
+  SortedCandidates(scratch.keys, mean_xy, scratch.buffer, scratch.sorted);
+  return MonotoneChain(scratch.sorted);
+}
+
+OrientedBox FitOrientedBoxAbout(std::span<const Point3f> points, const Eigen::Vector3d& mean,
+                                double z_min, double z_max) {
+  const std::vector<Vec2> hull = FootprintHull(points, mean.head<2>());
   Rectangle r;  // one distinct point: u = +x, extents 0 about it
   if (hull.size() == 1) {
     r = {Vec2::UnitX(), hull[0].x(), hull[0].x(), hull[0].y(), hull[0].y()};
@@ -172,4 +302,5 @@ OrientedBox FitOrientedBox(const std::vector<Point3f>& points) {
   return box;
 }
 
+}  // namespace detail
 }  // namespace lidarclust
