@@ -208,10 +208,18 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
     low = high;
   }
   // Every band's points in one pass: a point's first band is the first whose grid ends above
-  // its range, its last the last whose low edge is not above it.
+  // its range, its last the last whose low edge is not above it. first_band[q]: the first band
+  // whose grid ends above q steps (a point's first band is never before it).
+  const double step = std::max(0.5, max_range_m / 4096.0);
+  const double inverse_step = 1.0 / step;
+  std::vector<std::size_t> first_band(static_cast<std::size_t>(max_range_m * inverse_step) + 1);
+  for (std::size_t q = 0, b = 0; q < first_band.size(); ++q) {
+    while (b < grid_end.size() && static_cast<double>(q) * step >= grid_end[b]) ++b;
+    first_band[q] = b;
+  }
   for (std::size_t k = 0; k < subset.size(); ++k) {
     if (!std::isfinite(range_m[k])) continue;
-    std::size_t b = 0;  // most points are near: a scan from the first band is the quickest
+    std::size_t b = first_band[static_cast<std::size_t>(double{range_m[k]} * inverse_step)];
     while (b < grid_end.size() && double{range_m[k]} >= grid_end[b]) ++b;
     const Point3f& p = cloud.points[subset[k]];
     for (; b < bands.size() && range_m[k] >= bands[b].low; ++b) {
