@@ -217,11 +217,19 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
     while (b < grid_end.size() && static_cast<double>(q) * step >= grid_end[b]) ++b;
     first_band[q] = b;
   }
+  // The first and last band of every point of a band (written here for each, read only for
+  // those): the passes below take membership from it, never from a recomputed range.
+  struct BandSpan {
+    std::uint32_t first;
+    std::uint32_t last;
+  };
+  auto band_span = std::make_unique_for_overwrite<BandSpan[]>(cloud.size());
   for (std::size_t k = 0; k < subset.size(); ++k) {
     if (!std::isfinite(range_m[k])) continue;
     std::size_t b = first_band[static_cast<std::size_t>(double{range_m[k]} * inverse_step)];
     while (b < grid_end.size() && double{range_m[k]} >= grid_end[b]) ++b;
     const Point3f& p = cloud.points[subset[k]];
+    const std::size_t first = b;
     for (; b < bands.size() && range_m[k] >= bands[b].low; ++b) {
       Band& band = bands[b];
       band.points.push_back(subset[k]);
@@ -230,6 +238,7 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
         band.bounds.max[a] = std::max(band.bounds.max[a], p[a]);
       }
     }
+    band_span[subset[k]] = {static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(b - 1)};
   }
   range_m = {};
   // The band points are finite (a finite range), in range (checked above) and, from a strictly
@@ -268,18 +277,16 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
   for (std::uint32_t e = 0; e < band_root.size(); ++e) {
     if (band_root[e] != e) forest.Unite(e, band_root[e]);
   }
-  // The cell of each point in the band before (written before it is read: a point in band b's
-  // grid with range below band b - 1's grid end was in band b - 1's grid too).
+  // The cell of each point in the band before (written before it is read: a point's bands are
+  // consecutive, so one past its first was preceded by the band before).
   auto previous_cell = std::make_unique_for_overwrite<std::uint32_t[]>(cloud.size());
   for (std::size_t b = 0; b < grids.size(); ++b) {
     const detail::CellGrid& grid = grids[b];
-    const std::vector<float>& range = linkers[b].range_m;
     for (std::uint32_t c = 0; c < grid.CellCount(); ++c) {
       const std::uint32_t element = first_cell[b] + c;
       for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
         const std::uint32_t q = grid.cloud_index[j];
-        if (b > 0 && double{range[j]} < bands[b - 1].grid_end)
-          forest.Unite(element, previous_cell[q]);
+        if (b > band_span[q].first) forest.Unite(element, previous_cell[q]);
         previous_cell[q] = element;
       }
     }
@@ -291,7 +298,7 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
   std::vector<std::uint32_t> first_index(band_root.size(),
                                          std::numeric_limits<std::uint32_t>::max());
   const auto home = [&](std::size_t b, std::uint32_t j) {
-    return double{linkers[b].range_m[j]} < bands[b].high || b + 1 == bands.size();
+    return band_span[grids[b].cloud_index[j]].last == b;
   };
   for (std::size_t b = 0; b < grids.size(); ++b) {
     const detail::CellGrid& grid = grids[b];
