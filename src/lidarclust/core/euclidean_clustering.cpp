@@ -219,9 +219,12 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
   }
   // The first and last band of every point of a band (written here for each, read only for
   // those): the passes below take membership from it, never from a recomputed range.
+  // 16 bits suffice: each band's tolerance is kBandRatio times the one before, so from the
+  // smallest float tolerance (1.4e-45 m) to float-maximum growth and range (t below 1.2e77 m)
+  // there are at most ln(8.6e121) / ln(1.15), about 2,010, bands.
   struct BandSpan {
-    std::uint32_t first;
-    std::uint32_t last;
+    std::uint16_t first;
+    std::uint16_t last;
   };
   auto band_span = std::make_unique_for_overwrite<BandSpan[]>(cloud.size());
   for (std::size_t k = 0; k < subset.size(); ++k) {
@@ -238,7 +241,7 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
         band.bounds.max[a] = std::max(band.bounds.max[a], p[a]);
       }
     }
-    band_span[subset[k]] = {static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(b - 1)};
+    band_span[subset[k]] = {static_cast<std::uint16_t>(first), static_cast<std::uint16_t>(b - 1)};
   }
   range_m = {};
   // The band points are finite (a finite range), in range (checked above) and, from a strictly
@@ -249,11 +252,9 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
   // Each band's cells linked inside it; then every band's cells in one forest, with each cell
   // joined to its root in the band and each point's cell to its cell in the band before.
   std::vector<detail::CellGrid> grids;
-  std::vector<GrowingLinker> linkers;
   std::vector<std::uint32_t> first_cell;  // per band, the id of its cell 0 in the forest
   std::vector<std::uint32_t> band_root;   // per forest element: its root within its band
   grids.reserve(bands.size());
-  linkers.reserve(bands.size());
   for (Band& band : bands) {
     const double side = band.t_low / std::sqrt(3.0) * (1.0 - kSlack);
     grids.push_back(increasing ? detail::BuildCellGridOfChecked(cloud, std::move(band.points),
@@ -261,9 +262,8 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
                                : detail::BuildCellGrid(cloud, band.points, side, "tolerance_m"));
     band.points = {};
     detail::CellGrid& grid = grids.back();
-    linkers.push_back(MakeGrowingLinker(grid, params));
     ConcurrentUnionFind cells(grid.CellCount());
-    detail::LinkNeighbourCells(grid, linkers.back(), cells);
+    detail::LinkNeighbourCells(grid, MakeGrowingLinker(grid, params), cells);
     first_cell.push_back(static_cast<std::uint32_t>(band_root.size()));
     for (std::uint32_t c = 0; c < grid.CellCount(); ++c) {
       band_root.push_back(first_cell.back() + cells.Find(c));

@@ -10,8 +10,12 @@ std::uint64_t PipelineBytesPerPoint(const PipelineConfig& config) {
   // `lidarclust run` on a 9.8-million-point scan), times about 1.25, rounded up to 16.
   std::uint64_t bytes = 0;
   switch (config.cluster) {
-    case ClusterMethod::kEuclidean:  // measured 52: cell keys and order, union-find, labels
-    case ClusterMethod::kDbscan:     // measured 49
+    case ClusterMethod::kEuclidean:
+      // measured 65 with the default preset (2026-12-15 evening: the growing tolerance's band
+      // grids until labelling, the remnant and fragment stages, the boxes' point groups)
+      bytes = 96;
+      break;
+    case ClusterMethod::kDbscan:  // measured 51
       bytes = 64;
       break;
     case ClusterMethod::kKMeans:
