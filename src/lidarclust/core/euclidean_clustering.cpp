@@ -192,9 +192,7 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
   const double growth = params.tolerance_growth_per_m;
   struct Band {
     double low;
-    double high;
     double t_low;
-    double grid_end;
     Indices points;  // of the subset, in subset order
     detail::PointBounds bounds{{kInf, kInf, kInf}, {-kInf, -kInf, -kInf}};
   };
@@ -203,8 +201,8 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
   for (double low = 0.0; low <= max_range_m;) {
     const double t_low = t0 + growth * low;
     const double high = low + (kBandRatio - 1.0) * t_low / growth;
-    bands.push_back({low, high, t_low, (high + t0 + growth * high) * (1.0 + kSlack), {}});
-    grid_end.push_back(bands.back().grid_end);
+    bands.push_back({low, t_low, {}});
+    grid_end.push_back((high + t0 + growth * high) * (1.0 + kSlack));
     low = high;
   }
   // Every band's points in one pass: a point's first band is the first whose grid ends above

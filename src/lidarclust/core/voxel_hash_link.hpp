@@ -7,6 +7,7 @@
 /// algorithm for DBSCAN", 2013, section 3.2).
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -14,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "lidarclust/core/column_bits.hpp"
 #include "lidarclust/core/parallel.hpp"
 #include "lidarclust/core/union_find.hpp"
 #include "lidarclust/core/voxel_hash.hpp"
@@ -38,47 +40,24 @@ struct LinkScratch {
   }
 };
 
-/// The occupied columns of a grid by direct lookup in a dense (x, y) table of column ids, built
-/// only when the table is small against the occupied columns (a scan's grids; not a sparse
-/// cloud over a large area, where ColumnSweep is used instead).
-class DenseColumns {
- public:
-  /// The table of `grid`, or none (Usable() false) when it would exceed
-  /// max(2^16, kPerColumn x occupied columns) entries.
-  explicit DenseColumns(const CellGrid& grid) : grid_(grid) {
-    const double cells = static_cast<double>(grid.extent[0]) * static_cast<double>(grid.extent[1]);
-    const double limit = std::max(65536.0, kPerColumn * static_cast<double>(grid.ColumnCount()));
-    if (grid.ColumnCount() == 0 || cells > limit) return;
-    table_.assign(static_cast<std::size_t>(cells), CellGrid::kNoColumn);
-    for (std::uint32_t k = 0; k < grid.ColumnCount(); ++k) {
-      const CellCoord c = grid.ColumnCoord(k);
-      table_[static_cast<std::size_t>(c.x * grid.extent[1] + c.y)] = k;
+/// Sets `out` to the occupied columns at most `reach` columns from column k in x and in y, from
+/// k on in (x, y) order (k itself included), in increasing order: what ColumnSweep::Near(k,
+/// reach) lists with forward_only, read from the grid's column bitmap (`bits`, Usable; reach
+/// at most 31, so a row segment is one mask).
+inline void ForwardNearColumns(const CellGrid& grid, const ColumnBits& bits, std::size_t k,
+                               std::int64_t reach, std::vector<NearColumn>& out) {
+  out.clear();
+  const CellCoord here = grid.ColumnCoord(k);
+  for (std::int64_t dx = 0; dx <= reach && here.x + dx < grid.extent[0]; ++dx) {
+    const std::int64_t y_low = std::max<std::int64_t>(dx == 0 ? here.y : here.y - reach, 0);
+    const std::int64_t y_high = std::min(here.y + reach, grid.extent[1] - 1);
+    std::uint32_t id = 0;
+    for (std::uint64_t mask = bits.Row(here.x + dx, y_low, y_high, id); mask != 0;
+         mask &= mask - 1U, ++id) {
+      out.push_back({id, dx, y_low + std::countr_zero(mask) - here.y});
     }
   }
-  /// Whether the table was built.
-  [[nodiscard]] bool Usable() const { return !table_.empty(); }
-  /// Sets `out` to the occupied columns at most `reach` columns from column k in x and in y,
-  /// from k on in (x, y) order (k itself included), in increasing order: what
-  /// ColumnSweep::Near(k, reach) lists with forward_only.
-  void ForwardNear(std::size_t k, std::int64_t reach, std::vector<NearColumn>& out) const {
-    out.clear();
-    const CellCoord here = grid_.ColumnCoord(k);
-    const std::int64_t ny = grid_.extent[1];
-    for (std::int64_t dx = 0; dx <= reach && here.x + dx < grid_.extent[0]; ++dx) {
-      const std::int64_t y_low = std::max<std::int64_t>(dx == 0 ? here.y : here.y - reach, 0);
-      const std::int64_t y_high = std::min(here.y + reach, ny - 1);
-      const std::uint32_t* row = table_.data() + (here.x + dx) * ny;
-      for (std::int64_t y = y_low; y <= y_high; ++y) {
-        if (row[y] != CellGrid::kNoColumn) out.push_back({row[y], dx, y - here.y});
-      }
-    }
-  }
-
- private:
-  static constexpr double kPerColumn = 32.0;
-  const CellGrid& grid_;
-  std::vector<std::uint32_t> table_;
-};
+}
 
 /// Cells per parallel task of the first round (the result never depends on the split).
 inline constexpr std::size_t kCellGrain = 2048;
@@ -182,7 +161,10 @@ void LinkNeighbourCells(const CellGrid& grid, const Linker& linker, ConcurrentUn
     if (linker.Active(c)) max_reach = std::max(max_reach, linker.ReachM(c));
   }
   const auto max_reach_cells = static_cast<std::int64_t>(std::floor(max_reach / side)) + 1;
-  const DenseColumns dense(grid);
+  // The column bitmap lists a row segment of at most 64 columns at once: used when it fits
+  // and the reach is short (always, for a scan's grids); the sweep otherwise.
+  const ColumnBits column_bits(grid);
+  const bool use_bits = column_bits.Usable() && max_reach_cells <= 31;
   // After the first round: each cell's root then, and each column's common root (kNone when
   // its cells are in several sets). Pairs with equal snapshots need no check.
   constexpr std::uint32_t kNone = 0xFFFFFFFFU;
@@ -219,8 +201,8 @@ void LinkNeighbourCells(const CellGrid& grid, const Linker& linker, ConcurrentUn
           // A column whose cells all had one root after the first round is skipped for every
           // neighbour column in that same set (the per-cell check below, hoisted).
           const std::uint32_t common_k = column_root[k];
-          if (dense.Usable()) dense.ForwardNear(k, reach_cells, near);
-          for (const NearColumn& n : dense.Usable() ? near : sweep.Near(k, reach_cells)) {
+          if (use_bits) ForwardNearColumns(grid, column_bits, k, reach_cells, near);
+          for (const NearColumn& n : use_bits ? near : sweep.Near(k, reach_cells)) {
             if (common_k != kNone && column_root[n.column] == common_k) continue;
             const double gap_xy = gap(n.dx) + gap(n.dy);
             if (gap_xy * side * side >= column_reach * column_reach) continue;
