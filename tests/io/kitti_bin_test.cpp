@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "lidarclust/io/atomic_file.hpp"
 #include "test_paths.hpp"
@@ -58,6 +60,54 @@ TEST(KittiBin, NonFinitePointsAreDroppedAndCounted) {
   EXPECT_EQ(loaded.dropped_non_finite, 2U);
   EXPECT_EQ(loaded.file_index, (Indices{0, 3}));
   std::filesystem::remove(path);
+}
+
+// The file is streamed in pieces of 4,096 records: points on both sides of the piece edges,
+// non-finite ones in several pieces and the last, short piece, against a record-by-record
+// decoding of the file's bytes; the in-memory parser gives the same cloud.
+TEST(KittiBin, StreamedPiecesMatchARecordByRecordDecoding) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  constexpr std::size_t kPoints = 3 * 4096 + 17;
+  std::vector<float> raw(4 * kPoints);
+  for (std::size_t i = 0; i < raw.size(); ++i)
+    raw[i] = static_cast<float>((i * 7919) % 1000) * 0.01F;
+  const std::size_t bad[] = {4095, 4096, 8191, 9000, kPoints - 1};
+  raw[4 * bad[0] + 0] = nan;
+  raw[4 * bad[1] + 2] = -inf;
+  raw[4 * bad[2] + 1] = inf;
+  raw[4 * bad[3] + 0] = nan;
+  raw[4 * bad[4] + 2] = nan;
+  raw[4 * 10 + 3] = nan;  // a non-finite reflectance of a finite point reads as 0
+  raw[4 * 5000 + 3] = inf;
+  const auto path = TempPath("pieces.bin");
+  {
+    std::ofstream out(path, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(raw.data()),
+              static_cast<std::streamsize>(raw.size() * sizeof(float)));
+  }
+  const LoadedCloud loaded = ReadKittiBin(path);
+  const std::string bytes = ReadWholeFile(path);
+  const LoadedCloud parsed = ParseKittiBin(bytes, path);
+  std::filesystem::remove(path);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < kPoints; ++i) {
+    const float* r = &raw[4 * i];
+    if (!std::isfinite(r[0]) || !std::isfinite(r[1]) || !std::isfinite(r[2])) continue;
+    ASSERT_LT(kept, loaded.cloud.size());
+    EXPECT_EQ(loaded.cloud.points[kept], Point3f(r[0], r[1], r[2])) << i;
+    EXPECT_EQ(loaded.cloud.intensity[kept], std::isfinite(r[3]) ? r[3] : 0.0F) << i;
+    EXPECT_EQ(loaded.file_index[kept], i);
+    ++kept;
+  }
+  EXPECT_EQ(kept, kPoints - std::size(bad));
+  EXPECT_EQ(loaded.cloud.size(), kept);
+  EXPECT_EQ(loaded.dropped_non_finite, std::size(bad));
+  EXPECT_EQ(loaded.width, kPoints);
+  EXPECT_EQ(parsed.cloud.points, loaded.cloud.points);
+  EXPECT_EQ(parsed.cloud.intensity, loaded.cloud.intensity);
+  EXPECT_EQ(parsed.file_index, loaded.file_index);
+  EXPECT_EQ(parsed.dropped_non_finite, loaded.dropped_non_finite);
 }
 
 TEST(KittiBin, RealScanHasTheExpectedPointCount) {
