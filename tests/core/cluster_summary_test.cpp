@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <random>
+#include <string>
 
 #include "geometry_test_data.hpp"
 #include "lidarclust/core/parallel.hpp"
@@ -207,6 +208,19 @@ TEST(RelabelAndSummarize, EmptyAndBadInputs) {
   EXPECT_THROW((void)RelabelAndSummarize(cloud, {0, 5, 0}), std::invalid_argument);
   cloud.points[0].x() = std::numeric_limits<float>::quiet_NaN();
   EXPECT_THROW((void)RelabelAndSummarize(cloud, {0, 0, 0}), std::invalid_argument);
+  // An infinite coordinate too, named with its point; a non-finite point outside every cluster
+  // is no error.
+  cloud.points[0].x() = 0.0F;
+  cloud.points[2].z() = -std::numeric_limits<float>::infinity();
+  try {
+    (void)RelabelAndSummarize(cloud, {0, 0, 0});
+    ADD_FAILURE() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("point 2 of cluster 0 has a non-finite coordinate"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(RelabelAndSummarize(cloud, {1, 1, kUnassigned}).labels, (Labels{0, 0, kUnassigned}));
 }
 
 }  // namespace

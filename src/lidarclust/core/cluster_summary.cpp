@@ -1,10 +1,12 @@
 #include "lidarclust/core/cluster_summary.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <numeric>
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "lidarclust/core/input_checks.hpp"
 #include "lidarclust/core/parallel.hpp"
@@ -25,19 +27,39 @@ struct ClusterPoints {
   }
 };
 
-ClusterPoints GroupByCluster(const PointCloud& cloud, const Labels& labels, std::size_t num_ids) {
+// Checks the labels as detail::CheckLabels does (which names the first bad one) and groups the
+// points by label, the checks folded into the grouping's two passes (one pass less): ids below
+// the cloud size in the counting pass, finite points in the copying pass (x - x is exactly 0 for
+// a finite x and NaN otherwise, and a NaN stays in the sum). The number of ids is
+// groups.offset.size() - 1.
+ClusterPoints GroupCheckedClusters(const PointCloud& cloud, const Labels& labels,
+                                   std::string_view caller) {
+  const auto fail = [&] { (void)detail::CheckLabels(cloud, labels, caller); };  // throws
+  if (labels.size() != cloud.size()) fail();
   ClusterPoints groups;
-  groups.offset.assign(num_ids + 1, 0);
-  for (const auto label : labels) {
-    if (label >= 0) ++groups.offset[static_cast<std::size_t>(label) + 1];
+  std::vector<std::size_t>& offset = groups.offset;  // the count of id at offset[id + 1]
+  offset.assign(1, 0);
+  for (const std::int32_t label : labels) {
+    if (label < 0) continue;
+    const auto id = static_cast<std::size_t>(label);
+    if (id + 1 >= offset.size()) {  // a new largest id
+      if (id >= cloud.size()) fail();
+      offset.resize(id + 2, 0);
+    }
+    ++offset[id + 1];
   }
-  std::partial_sum(groups.offset.begin(), groups.offset.end(), groups.offset.begin());
-  groups.points.resize(groups.offset[num_ids]);
-  std::vector<std::size_t> cursor(groups.offset.begin(), groups.offset.end() - 1);
+  const std::size_t num_ids = offset.size() - 1;
+  std::partial_sum(offset.begin(), offset.end(), offset.begin());
+  groups.points.resize(offset[num_ids]);
+  std::vector<std::size_t> cursor(offset.begin(), offset.end() - 1);
+  float non_finite = 0.0F;
   for (std::size_t i = 0; i < labels.size(); ++i) {
-    if (labels[i] >= 0)
-      groups.points[cursor[static_cast<std::size_t>(labels[i])]++] = cloud.points[i];
+    if (labels[i] < 0) continue;
+    const Point3f& p = cloud.points[i];
+    non_finite += (p.x() - p.x()) + (p.y() - p.y()) + (p.z() - p.z());
+    groups.points[cursor[static_cast<std::size_t>(labels[i])]++] = p;
   }
+  if (!(non_finite == 0.0F)) fail();
   return groups;
 }
 
@@ -123,14 +145,14 @@ ClusterInfo Summarize(std::span<const Point3f> points, std::size_t id, const Mom
 }  // namespace
 
 Labels RelabelStable(const PointCloud& cloud, const Labels& labels) {
-  const std::size_t num_ids = detail::CheckLabels(cloud, labels, "RelabelStable");
-  const ClusterPoints groups = GroupByCluster(cloud, labels, num_ids);
+  const ClusterPoints groups = GroupCheckedClusters(cloud, labels, "RelabelStable");
+  const std::size_t num_ids = groups.offset.size() - 1;
   return Renumber(labels, Rank(groups, num_ids), num_ids);
 }
 
 std::vector<ClusterInfo> SummarizeClusters(const PointCloud& cloud, const Labels& labels) {
-  const std::size_t num_ids = detail::CheckLabels(cloud, labels, "SummarizeClusters");
-  const ClusterPoints groups = GroupByCluster(cloud, labels, num_ids);
+  const ClusterPoints groups = GroupCheckedClusters(cloud, labels, "SummarizeClusters");
+  const std::size_t num_ids = groups.offset.size() - 1;
   for (std::size_t id = 0; id < num_ids; ++id) {
     if (groups.Count(id) == 0) {
       throw std::invalid_argument("SummarizeClusters: cluster id " + std::to_string(id) +
@@ -147,8 +169,8 @@ std::vector<ClusterInfo> SummarizeClusters(const PointCloud& cloud, const Labels
 }
 
 StableClusters RelabelAndSummarize(const PointCloud& cloud, const Labels& labels) {
-  const std::size_t num_ids = detail::CheckLabels(cloud, labels, "RelabelStable");
-  const ClusterPoints groups = GroupByCluster(cloud, labels, num_ids);
+  const ClusterPoints groups = GroupCheckedClusters(cloud, labels, "RelabelStable");
+  const std::size_t num_ids = groups.offset.size() - 1;
   const Ranking ranking = Rank(groups, num_ids);
   StableClusters out;
   out.labels = Renumber(labels, ranking, num_ids);

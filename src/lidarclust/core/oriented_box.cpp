@@ -55,9 +55,9 @@ HullScratch& Scratch() {
 }
 
 // The sort keys of the points that may be hull vertices. Akl-Toussaint heuristic with eight
-// directions: the points extreme in x, y, x + y and x - y (of the centred doubles, the first
-// extreme in point order) are on the hull in counter-clockwise order, so a point strictly left of
-// every edge of their octagon is strictly inside the hull and cannot be a vertex. A dense cluster
+// directions: the points extreme in x, y, x + y and x - y (the first extreme in point order; x
+// and y exact, the sums in float) make an octagon inside the hull, so a point strictly left of
+// every edge of it is strictly inside the hull and cannot be a vertex. A dense cluster
 // keeps only a few points for the sort; on KITTI 000008 (70,529 clustered points) about 5.8 times
 // fewer keys reach the sort than with the quadrilateral of the x and y extremes (callgrind's
 // counts of the radix sort's histogram loop).
@@ -69,14 +69,19 @@ void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
     return;
   }
   // Counter-clockwise: min x, min x + y, min y, max x - y, max x, max x + y, max y, min x - y.
+  // Found in float on the points as they are: a corner only needs to be a point of the cluster
+  // (a point strictly left of every edge of a closed polygon of cluster points winds inside it,
+  // hence strictly inside the hull, whichever points are its corners), so the rounding of the
+  // sums can pick a nearly extreme point but never makes the filter drop a vertex.
   std::array<std::size_t, 8> extreme{};  // the index of each corner's point
-  std::array<double, 8> best;
-  best.fill(-std::numeric_limits<double>::infinity());
+  std::array<float, 8> best;
+  best.fill(-std::numeric_limits<float>::infinity());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const Vec2 p = Centered(points[i], mean);
-    const double sum = p.x() + p.y();
-    const double diff = p.x() - p.y();
-    const std::array<double, 8> value{-p.x(), -sum, -p.y(), diff, p.x(), sum, p.y(), -diff};
+    const float x = points[i].x();
+    const float y = points[i].y();
+    const float sum = x + y;
+    const float diff = x - y;
+    const std::array<float, 8> value{-x, -sum, -y, diff, x, sum, y, -diff};
     for (std::size_t k = 0; k < 8; ++k) {
       if (value[k] > best[k]) {
         best[k] = value[k];
