@@ -63,6 +63,19 @@ TEST(ConcurrentUnionFind, MatchesNaiveRelabelling) {
   }
 }
 
+TEST(ConcurrentUnionFind, UnsharedUnionsGiveTheSameSetsAndAnswers) {
+  for (const int n : {1, 2, 50, 400}) {
+    const auto unions = RandomUnions(n, n / 2 + 1, static_cast<std::uint32_t>(n) + 7U);
+    ConcurrentUnionFind shared(n);
+    ConcurrentUnionFind unshared(n);
+    for (const auto& [a, b] : unions) {
+      EXPECT_EQ(unshared.UniteUnshared(a, b), shared.Unite(a, b)) << a << " " << b;
+    }
+    const auto expected = NaiveComponents(n, unions);
+    for (int i = 0; i < n; ++i) EXPECT_EQ(unshared.Find(i), expected[i]) << "n " << n << " i " << i;
+  }
+}
+
 TEST(ConcurrentUnionFind, ConcurrentUnionsGiveTheSameSets) {
   const int n = 5000;
   const auto unions = RandomUnions(n, 4000, 99);

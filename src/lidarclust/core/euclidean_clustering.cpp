@@ -177,7 +177,7 @@ constexpr double kBandRatio = 1.15;
 Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
                        const EuclideanParams& params) {
   std::vector<float> range_m(subset.size());
-  double max_range_m = 0.0;
+  float max_range = 0.0F;  // (the maximum in float, then widened: the widened floats' maximum)
   for (std::size_t k = 0; k < subset.size(); ++k) {
     const std::uint32_t i = subset[k];
     if (i >= cloud.size()) {
@@ -186,8 +186,9 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
                                   std::to_string(cloud.size()) + " points");
     }
     range_m[k] = cloud.points[i].norm();  // NaN or inf for non-finite points: in no band
-    if (std::isfinite(range_m[k])) max_range_m = std::max(max_range_m, double{range_m[k]});
+    if (std::isfinite(range_m[k])) max_range = std::max(max_range, range_m[k]);
   }
+  const double max_range_m = max_range;
   const double t0 = params.tolerance_m;
   const double growth = params.tolerance_growth_per_m;
   struct Band {
@@ -271,9 +272,9 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
     grid.y = {};
     grid.z = {};
   }
-  ConcurrentUnionFind forest(band_root.size());
+  ConcurrentUnionFind forest(band_root.size());  // this function's own, used by this thread only
   for (std::uint32_t e = 0; e < band_root.size(); ++e) {
-    if (band_root[e] != e) forest.Unite(e, band_root[e]);
+    if (band_root[e] != e) forest.UniteUnshared(e, band_root[e]);
   }
   // The cell of each point in the band before (written before it is read: a point's bands are
   // consecutive, so one past its first was preceded by the band before).
@@ -284,7 +285,7 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
       const std::uint32_t element = first_cell[b] + c;
       for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
         const std::uint32_t q = grid.cloud_index[j];
-        if (b > band_span[q].first) forest.Unite(element, previous_cell[q]);
+        if (b > band_span[q].first) forest.UniteUnshared(element, previous_cell[q]);
         previous_cell[q] = element;
       }
     }

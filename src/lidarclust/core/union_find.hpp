@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <utility>
 
 namespace lidarclust {
 
@@ -60,6 +61,17 @@ class ConcurrentUnionFind {
       std::uint32_t expected = a;
       if (parent_[a].compare_exchange_strong(expected, b, std::memory_order_relaxed)) return true;
     }
+  }
+
+  /// Unite for a forest no other thread uses meanwhile: the same sets and roots, the link a
+  /// plain store instead of a locked compare-and-swap (a few times the cost of the store).
+  bool UniteUnshared(std::uint32_t a, std::uint32_t b) {
+    a = Find(a);
+    b = Find(b);
+    if (a == b) return false;
+    if (a < b) std::swap(a, b);
+    parent_[a].store(b, std::memory_order_relaxed);
+    return true;
   }
 
  private:

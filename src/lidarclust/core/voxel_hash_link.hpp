@@ -59,6 +59,27 @@ inline void ForwardNearColumns(const CellGrid& grid, const ColumnBits& bits, std
   }
 }
 
+/// Joins the sets of a and b for a linking loop over `sets` (the caller's own forest):
+/// ConcurrentUnionFind::Unite, or UniteUnshared when the loop's ParallelFor runs on the calling
+/// thread alone (MaxThreads() <= 1; no other thread touches the sets then), where a locked
+/// instruction per union would be a cost for nothing. The sets are the same either way.
+class SetJoiner {
+ public:
+  explicit SetJoiner(ConcurrentUnionFind& sets)
+      : sets_(sets), alone_(parallel::MaxThreads() <= 1) {}
+  void operator()(std::uint32_t a, std::uint32_t b) const {
+    if (alone_) {
+      sets_.UniteUnshared(a, b);
+    } else {
+      sets_.Unite(a, b);
+    }
+  }
+
+ private:
+  ConcurrentUnionFind& sets_;
+  bool alone_;
+};
+
 /// Cells per parallel task of the first round (the result never depends on the split).
 inline constexpr std::size_t kCellGrain = 2048;
 
@@ -84,6 +105,7 @@ void LinkTouchingCells(const CellGrid& grid, const Linker& linker, ConcurrentUni
   }
   // The four forward columns (z - 1 .. z + 1); the own column's cell above is the next cell.
   constexpr std::int64_t kForward[4][2] = {{0, 1}, {1, -1}, {1, 0}, {1, 1}};
+  const SetJoiner unite(sets);
   parallel::ParallelFor(0, cells, kCellGrain, [&](std::size_t lo, std::size_t hi) {
     std::size_t next[4] = {cells, cells, cells, cells};  // per offset; cells: not placed yet
     for (std::size_t a = lo; a < hi; ++a) {
@@ -93,7 +115,7 @@ void LinkTouchingCells(const CellGrid& grid, const Linker& linker, ConcurrentUni
       const auto try_link = [&](std::uint32_t b) {
         if (!linker.Active(b) || sets.Find(b) == root_a) return;
         if (linker.LinkedAdjacent(ca, b)) {
-          sets.Unite(ca, b);
+          unite(ca, b);
           root_a = sets.Find(ca);
         }
       };
@@ -168,6 +190,7 @@ void LinkNeighbourCells(const CellGrid& grid, const Linker& linker, ConcurrentUn
   // After the first round: each cell's root then, and each column's common root (kNone when
   // its cells are in several sets). Pairs with equal snapshots need no check.
   constexpr std::uint32_t kNone = 0xFFFFFFFFU;
+  const SetJoiner unite(sets);
   std::vector<std::uint32_t> root_after_touching(grid.CellCount());
   std::vector<std::uint32_t> column_root(grid.ColumnCount(), kNone);
   parallel::ParallelFor(0, grid.ColumnCount(), kColumnGrain, [&](std::size_t lo, std::size_t hi) {
@@ -232,7 +255,7 @@ void LinkNeighbourCells(const CellGrid& grid, const Linker& linker, ConcurrentUn
                 if (linker.Linked(a, b, box_a,
                                   grid.Box(here.x + n.dx, here.y + n.dy, grid.cell_z[b]),
                                   std::sqrt(reach_sq), scratch)) {
-                  sets.Unite(a, b);
+                  unite(a, b);
                   root_a = sets.Find(a);
                 }
               }
