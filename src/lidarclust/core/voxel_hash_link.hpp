@@ -80,69 +80,56 @@ class SetJoiner {
   bool alone_;
 };
 
-/// Cells per parallel task of the first round (the result never depends on the split).
-inline constexpr std::size_t kCellGrain = 2048;
-
 /// The first round of LinkNeighbourCells: joins every two touching cells (a face, an edge or a
 /// corner in common) that the linker's LinkedAdjacent links, each pair once, from the cell first
-/// in (x, y, z) order. The cells are sorted by key (x, y, z), and the cells at a fixed column
-/// offset (dx, dy) from increasing cells have increasing keys too: for each of the 4 forward
-/// column offsets one pointer moving forward through the keys finds them (a merge of two sorted
-/// lists), with no column search; the cell above in the own column is the next cell.
+/// in (x, y, z) order. Column by column: the 4 forward columns (x, y + 1) and (x + 1, y - 1 ..
+/// y + 1) come in increasing key order as the column does, so one pointer per offset moving
+/// forward through the column keys finds them (no column search); within a pair of columns, the
+/// cells at z - 1 .. z + 1 of each cell follow from a pointer moving up the other column's cells,
+/// and the cell above in the own column is the next cell.
 template <class Linker>
 void LinkTouchingCells(const CellGrid& grid, const Linker& linker, ConcurrentUnionFind& sets) {
-  const std::size_t cells = grid.CellCount();
-  if (cells == 0) return;
-  const int shift_x = grid.bits_y + grid.bits_z;
-  const int shift_y = grid.bits_z;
-  const std::uint64_t mask_y = (std::uint64_t{1} << grid.bits_y) - 1U;
-  const std::uint64_t mask_z = (std::uint64_t{1} << grid.bits_z) - 1U;
-  std::vector<std::uint64_t> key(cells);
-  for (std::size_t k = 0; k < grid.ColumnCount(); ++k) {
-    for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
-      key[c] = grid.column_key[k] << grid.bits_z | static_cast<std::uint64_t>(grid.cell_z[c]);
-    }
-  }
-  // The four forward columns (z - 1 .. z + 1); the own column's cell above is the next cell.
-  constexpr std::int64_t kForward[4][2] = {{0, 1}, {1, -1}, {1, 0}, {1, 1}};
+  const std::size_t columns = grid.ColumnCount();
   const SetJoiner unite(sets);
-  parallel::ParallelFor(0, cells, kCellGrain, [&](std::size_t lo, std::size_t hi) {
-    std::size_t next[4] = {cells, cells, cells, cells};  // per offset; cells: not placed yet
-    for (std::size_t a = lo; a < hi; ++a) {
-      const auto ca = static_cast<std::uint32_t>(a);
-      if (!linker.Active(ca)) continue;
-      std::uint32_t root_a = sets.Find(ca);
-      const auto try_link = [&](std::uint32_t b) {
-        if (!linker.Active(b) || sets.Find(b) == root_a) return;
-        if (linker.LinkedAdjacent(ca, b)) {
-          unite(ca, b);
-          root_a = sets.Find(ca);
+  parallel::ParallelFor(0, columns, kColumnGrain, [&](std::size_t lo, std::size_t hi) {
+    // Per offset (x + 1, y + d), d = -1, 0, 1: the first column key not below it so far.
+    std::size_t next[3] = {lo, lo, lo};
+    for (std::size_t k = lo; k < hi; ++k) {
+      const CellCoord here = grid.ColumnCoord(k);
+      std::size_t neighbour[4];
+      int count = 0;
+      if (k + 1 < columns && grid.column_key[k + 1] == grid.ColumnKey(here.x, here.y + 1)) {
+        neighbour[count++] = k + 1;
+      }
+      if (here.x + 1 < grid.extent[0]) {
+        for (int d = -1; d <= 1; ++d) {
+          if (here.y + d < 0 || here.y + d >= grid.extent[1]) continue;
+          const std::uint64_t target = grid.ColumnKey(here.x + 1, here.y + d);
+          std::size_t& p = next[d + 1];
+          while (p < columns && grid.column_key[p] < target) ++p;
+          if (p < columns && grid.column_key[p] == target) neighbour[count++] = p;
         }
-      };
-      const std::uint64_t ka = key[a];
-      const auto z = static_cast<std::int64_t>(ka & mask_z);
-      const bool above = z + 1 < grid.extent[2];
-      if (above && a + 1 < cells && key[a + 1] == ka + 1) try_link(ca + 1);
-      const auto x = static_cast<std::int64_t>(ka >> shift_x);
-      const auto y = static_cast<std::int64_t>((ka >> shift_y) & mask_y);
-      for (int o = 0; o < 4; ++o) {
-        const std::int64_t dx = kForward[o][0];
-        const std::int64_t dy = kForward[o][1];
-        // Within the grid on every axis, so the keys below have no carry between fields.
-        if (x + dx >= grid.extent[0] || y + dy < 0 || y + dy >= grid.extent[1]) continue;
-        const std::uint64_t centre = ((static_cast<std::uint64_t>(x + dx) << grid.bits_y |
-                                       static_cast<std::uint64_t>(y + dy))
-                                      << grid.bits_z) |
-                                     static_cast<std::uint64_t>(z);
-        const std::uint64_t low = z > 0 ? centre - 1 : centre;
-        const std::uint64_t high = above ? centre + 1 : centre;
-        std::size_t& p = next[o];
-        if (p == cells) {
-          p = static_cast<std::size_t>(std::lower_bound(key.begin(), key.end(), low) - key.begin());
-        }
-        while (p < cells && key[p] < low) ++p;
-        for (std::size_t b = p; b < cells && key[b] <= high; ++b) {
-          try_link(static_cast<std::uint32_t>(b));
+      }
+      std::uint32_t low[4];  // per neighbour column: its first cell not below z - 1 so far
+      for (int n = 0; n < count; ++n) low[n] = grid.column_begin[neighbour[n]];
+      const std::uint32_t end_a = grid.column_begin[k + 1];
+      for (std::uint32_t a = grid.column_begin[k]; a < end_a; ++a) {
+        if (!linker.Active(a)) continue;
+        std::uint32_t root_a = sets.Find(a);
+        const auto try_link = [&](std::uint32_t b) {
+          if (!linker.Active(b) || sets.Find(b) == root_a) return;
+          if (linker.LinkedAdjacent(a, b)) {
+            unite(a, b);
+            root_a = sets.Find(a);
+          }
+        };
+        const std::int32_t z = grid.cell_z[a];
+        if (a + 1 < end_a && grid.cell_z[a + 1] == z + 1) try_link(a + 1);
+        for (int n = 0; n < count; ++n) {
+          const std::uint32_t end = grid.column_begin[neighbour[n] + 1];
+          std::uint32_t& b = low[n];
+          while (b < end && grid.cell_z[b] < z - 1) ++b;
+          for (std::uint32_t c = b; c < end && grid.cell_z[c] <= z + 1; ++c) try_link(c);
         }
       }
     }
