@@ -73,6 +73,31 @@ TEST(CropToRoi, BoxAndRangeAreInclusiveHeightIsStrict) {
   EXPECT_EQ(CropToRoi(cloud, AllIndices(cloud.size()), params), (Indices{0, 1, 4}));
 }
 
+// The whole-cloud form against the brute force over every point, for the default region with a
+// height crop (the one pass) and a bounded one; non-finite points too.
+TEST(CropToRoi, WholeCloudMatchesBruteForce) {
+  PointCloud cloud = testing::LoadKittiObjectFrame("000008");
+  cloud.points[5].x() = kNan;
+  cloud.points[700].z() = -kInf;
+  const Indices all = AllIndices(cloud.size());
+  RoiParams height;
+  height.min_z_m = -1.2F;
+  RoiParams bounded;
+  bounded.box_min_m = {-40.0F, -20.0F, -3.0F};
+  bounded.box_max_m = {60.0F, 25.0F, 1.0F};
+  bounded.max_range_m = 50.0F;
+  for (const RoiParams& params : {RoiParams{}, height, bounded}) {
+    const Indices kept = CropToRoi(cloud, params);
+    EXPECT_EQ(kept, BruteForceRoi(cloud, all, params));
+    EXPECT_EQ(kept, CropToRoi(cloud, all, params));
+    EXPECT_LT(kept.size(), cloud.size());
+  }
+  EXPECT_TRUE(CropToRoi(PointCloud{}, RoiParams{}).empty());
+  RoiParams bad;
+  bad.max_range_m = -1.0F;
+  EXPECT_THROW((void)CropToRoi(cloud, bad), std::invalid_argument);
+}
+
 TEST(CropToRoi, NonFinitePointsAreNeverKept) {
   PointCloud cloud;
   cloud.points = {{kNan, 0, 0}, {0, kInf, 0}, {0, 0, -kInf}, {1, 1, 1}};

@@ -1,6 +1,7 @@
 #include "lidarclust/core/roi.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -33,9 +34,12 @@ void RoiParams::Validate() const {
   Require(!min_z_m.has_value() || std::isfinite(*min_z_m), "min_z_m must be finite (metres)");
 }
 
-Indices CropToRoi(const PointCloud& cloud, const Indices& subset, const RoiParams& params) {
-  params.Validate();
-  detail::CheckSubsetInRange(cloud.size(), subset, "CropToRoi");
+namespace {
+
+// The points index_of(0 .. count - 1) of `cloud` (in range) that lie in the region, in that order.
+template <class IndexOf>
+Indices Crop(const PointCloud& cloud, std::size_t count, const IndexOf& index_of,
+             const RoiParams& params) {
   const double min_range_sq = static_cast<double>(params.min_range_m) * params.min_range_m;
   const double max_range_sq = static_cast<double>(params.max_range_m) * params.max_range_m;
   // Without a height crop, -inf keeps every finite z (the test below is strict).
@@ -44,21 +48,23 @@ Indices CropToRoi(const PointCloud& cloud, const Indices& subset, const RoiParam
   const Point3f& hi = params.box_max_m;
 
   Indices kept;
-  kept.reserve(subset.size());
+  kept.reserve(count);
   // The default region (an unbounded box and range band) keeps exactly the finite points above
   // min_z: for those every box and range test holds (a squared range of floats is finite in
   // double), and a NaN or infinite coordinate fails one. x - x is 0 only for a finite x.
   constexpr float kInf = std::numeric_limits<float>::infinity();
   if (lo == Point3f::Constant(-kInf) && hi == Point3f::Constant(kInf) &&
       params.min_range_m == 0.0F && params.max_range_m == kInf) {
-    for (const auto index : subset) {
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::uint32_t index = index_of(k);
       const Point3f& p = cloud.points[index];
       const float finite = (p.x() - p.x()) + (p.y() - p.y()) + (p.z() - p.z());
       if (finite == 0.0F && p.z() > min_z) kept.push_back(index);
     }
     return kept;
   }
-  for (const auto index : subset) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t index = index_of(k);
     const Point3f& p = cloud.points[index];
     const double x = p.x();
     const double y = p.y();
@@ -72,6 +78,21 @@ Indices CropToRoi(const PointCloud& cloud, const Indices& subset, const RoiParam
     if (in_box && in_range && p.z() > min_z) kept.push_back(index);
   }
   return kept;
+}
+
+}  // namespace
+
+Indices CropToRoi(const PointCloud& cloud, const Indices& subset, const RoiParams& params) {
+  params.Validate();
+  detail::CheckSubsetInRange(cloud.size(), subset, "CropToRoi");
+  return Crop(
+      cloud, subset.size(), [&](std::size_t k) { return subset[k]; }, params);
+}
+
+Indices CropToRoi(const PointCloud& cloud, const RoiParams& params) {
+  params.Validate();
+  return Crop(
+      cloud, cloud.size(), [](std::size_t k) { return static_cast<std::uint32_t>(k); }, params);
 }
 
 }  // namespace lidarclust

@@ -36,5 +36,8 @@ struct RoiParams {
 /// throws std::invalid_argument for a subset index out of range.
 [[nodiscard]] Indices CropToRoi(const PointCloud& cloud, const Indices& subset,
                                 const RoiParams& params);
+/// CropToRoi of every point of the cloud (the same as with AllIndices(cloud.size()), without
+/// making and checking that subset).
+[[nodiscard]] Indices CropToRoi(const PointCloud& cloud, const RoiParams& params);
 
 }  // namespace lidarclust

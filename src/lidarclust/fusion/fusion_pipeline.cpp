@@ -108,7 +108,7 @@ FrustumScene PrepareFrustums(const PointCloud& cloud, const std::vector<Detectio
   params.Validate();
   FrustumScene scene;
   StageClock clock(&scene.stages);
-  const Indices roi = CropToRoi(cloud, AllIndices(cloud.size()), params.roi);
+  const Indices roi = CropToRoi(cloud, params.roi);
   clock.Lap("roi", roi.size());
   GroundSegmentation ground =
       SegmentGround(cloud, roi, params.ground, GroundModels{params.plane, params.regionwise, {}})

@@ -117,7 +117,7 @@ PipelineResult RunPipeline(const PointCloud& cloud, const PipelineConfig& config
   RoiParams roi_params = config.roi;
   const std::optional<float> min_z_m = roi_params.min_z_m;
   roi_params.min_z_m.reset();
-  const Indices roi = CropToRoi(cloud, AllIndices(cloud.size()), roi_params);
+  const Indices roi = CropToRoi(cloud, roi_params);
   clock.Lap("roi", roi.size());
 
   // The cloud the stages work on: the region of interest, or its voxel centroids.
