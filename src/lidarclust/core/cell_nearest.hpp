@@ -1,8 +1,11 @@
 #pragma once
-/// The nearest-point scan of one cell of a CellGrid, shared by the searches that give points to
-/// the nearest cluster (ground remnants, fragment adoption).
+/// The nearest-point scans of the searches that give points to the nearest cluster (ground
+/// remnants, fragment adoption): one cell of a CellGrid, or a buffer of a few cells' points.
 
+#include <bit>
 #include <cstdint>
+#include <limits>
+#include <vector>
 
 #include "lidarclust/core/point_cloud.hpp"
 #include "lidarclust/core/voxel_hash.hpp"
@@ -25,5 +28,67 @@ inline void ScanCellForNearest(const CellGrid& grid, std::uint32_t c, const Poin
     }
   }
 }
+
+/// The points of a few cells of a CellGrid side by side, for the nearest of them to each of many
+/// query points near those cells: the distances to every buffered point in one loop the
+/// compiler vectorises (the same float arithmetic as ScanCellForNearest), instead of a cell by
+/// cell search per query.
+class NearestBuffer {
+ public:
+  /// No point closer than the radius.
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFU;
+
+  /// Empties the buffer (its storage is kept).
+  void Clear() {
+    x_.clear();
+    y_.clear();
+    z_.clear();
+    index_.clear();
+  }
+
+  /// Appends the sorted points begin .. end - 1 of `grid`.
+  void Append(const CellGrid& grid, std::uint32_t begin, std::uint32_t end) {
+    x_.insert(x_.end(), grid.x.begin() + begin, grid.x.begin() + end);
+    y_.insert(y_.end(), grid.y.begin() + begin, grid.y.begin() + end);
+    z_.insert(z_.end(), grid.z.begin() + begin, grid.z.begin() + end);
+    index_.insert(index_.end(), grid.cloud_index.begin() + begin, grid.cloud_index.begin() + end);
+  }
+
+  /// The cloud index of the buffered point nearest to `p` and closer than sqrt(radius_sq) (a
+  /// tie to the smaller cloud index), or kNone. The buffered points and `p` are finite, so
+  /// every squared distance is a float >= +0 (or +inf), ordered like its bits as an integer.
+  [[nodiscard]] std::uint32_t Nearest(const Point3f& p, float radius_sq) {
+    const std::size_t n = x_.size();
+    if (d_sq_.size() < n) d_sq_.resize(n);
+    const float px = p.x();
+    const float py = p.y();
+    const float pz = p.z();
+    std::int32_t least = std::bit_cast<std::int32_t>(std::numeric_limits<float>::infinity());
+    for (std::size_t j = 0; j < n; ++j) {
+      const float ex = x_[j] - px;
+      const float ey = y_[j] - py;
+      const float ez = z_[j] - pz;
+      const float d_sq = ex * ex + ey * ey + ez * ez;
+      d_sq_[j] = d_sq;
+      const auto bits = std::bit_cast<std::int32_t>(d_sq);
+      least = bits < least ? bits : least;
+    }
+    const auto least_sq = std::bit_cast<float>(least);
+    if (!(least_sq < radius_sq)) return kNone;
+    std::uint32_t best = kNone;
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::uint32_t tied = d_sq_[j] == least_sq ? index_[j] : kNone;
+      best = tied < best ? tied : best;
+    }
+    return best;
+  }
+
+ private:
+  std::vector<float> x_;
+  std::vector<float> y_;
+  std::vector<float> z_;
+  Indices index_;
+  std::vector<float> d_sq_;  // scratch: the distances of the last query
+};
 
 }  // namespace lidarclust::detail

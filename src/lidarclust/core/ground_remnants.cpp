@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <span>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -81,32 +83,33 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
                                 " labels for a cloud of " + std::to_string(cloud.size()) +
                                 " points");
   }
-  const auto finite = [&](std::uint32_t i) {
-    const Point3f& p = cloud.points[i];
-    return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
-  };
   // One pass over the labels: the finite ground points with their x, y bounds, and the finite
-  // clustered points (filtered by height below, once the ground map is known).
-  Indices ground;
-  Indices clustered;
-  ground.reserve(labels.size());
-  clustered.reserve(labels.size());
+  // clustered points (filtered by height below, once the ground map is known), written into
+  // buffers left uninitialised (every slot read is written first).
+  const std::size_t n = labels.size();
+  const auto ground_buffer = std::make_unique_for_overwrite<std::uint32_t[]>(n);
+  const auto clustered_buffer = std::make_unique_for_overwrite<std::uint32_t[]>(n);
+  std::size_t ground_count = 0;
+  std::size_t clustered_count = 0;
   float low_f[2] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
   float high_f[2] = {-low_f[0], -low_f[1]};
-  for (std::uint32_t i = 0; i < labels.size(); ++i) {
+  for (std::uint32_t i = 0; i < n; ++i) {
     const std::int32_t label = labels[i];
+    const Point3f& p = cloud.points[i];
+    // v * 0 is +-0 for a finite v and NaN otherwise: one comparison for the three isfinite.
+    const bool finite = p.x() * 0.0F + p.y() * 0.0F + p.z() * 0.0F == 0.0F;
     if (label == kGround) {
-      if (!finite(i)) continue;
-      ground.push_back(i);
-      const Point3f& p = cloud.points[i];
+      if (!finite) continue;
+      ground_buffer[ground_count++] = i;
       low_f[0] = std::min(low_f[0], p.x());
       high_f[0] = std::max(high_f[0], p.x());
       low_f[1] = std::min(low_f[1], p.y());
       high_f[1] = std::max(high_f[1], p.y());
-    } else if (label >= 0 && finite(i)) {
-      clustered.push_back(i);
+    } else if (label >= 0 && finite) {
+      clustered_buffer[clustered_count++] = i;
     }
   }
+  const std::span<const std::uint32_t> ground(ground_buffer.get(), ground_count);
   if (ground.empty()) return;
   // The highest ground point per square of side map_side (> radius): a clustered point can be
   // closer than the radius to a ground point only when it lies less than the radius above the
@@ -169,7 +172,22 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     has_clustered[map_index(sx, sy)] = 1;
     return true;
   };
-  std::erase_if(clustered, [&](std::uint32_t i) { return !low_enough(cloud.points[i]); });
+  // The low clustered points (in increasing index order, finite) with their bounds, for a grid
+  // built without checking them again.
+  Indices clustered;
+  clustered.reserve(clustered_count);
+  detail::PointBounds bounds;
+  bounds.min.fill(std::numeric_limits<float>::infinity());
+  bounds.max.fill(-std::numeric_limits<float>::infinity());
+  for (std::size_t c = 0; c < clustered_count; ++c) {
+    const Point3f& q = cloud.points[clustered_buffer[c]];
+    if (!low_enough(q)) continue;
+    clustered.push_back(clustered_buffer[c]);
+    for (int a = 0; a < 3; ++a) {
+      bounds.min[a] = std::min(bounds.min[a], q[a]);
+      bounds.max[a] = std::max(bounds.max[a], q[a]);
+    }
+  }
   if (clustered.empty()) return;
   // Cells of side radius (or half the raised radius, when that is larger): every clustered point
   // closer than radius_m lies in the 3 x 3 x 3 cells around the ground point's cell, and every
@@ -177,7 +195,8 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   // A hair over the radius, so that rounding never hides a point.
   const double side = std::max(params.radius_m, 0.5F * params.raised_radius_m) * (1.0 + 1e-6);
   const int raised_reach = static_cast<double>(params.raised_radius_m) > side ? 2 : 1;
-  const detail::CellGrid grid = detail::BuildCellGrid(cloud, clustered, side, "radius_m");
+  const detail::CellGrid grid =
+      detail::BuildCellGridOfChecked(cloud, std::move(clustered), bounds, side, "radius_m");
   if (grid.CellCount() == 0) return;
   // The occupied columns as bits, and the columns within reach of one: most ground points near
   // a cluster's square are still farther than a column from every clustered column and are
@@ -195,17 +214,47 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   const float raised_radius_sq = params.raised_radius_m * params.raised_radius_m;
   const float raised_min_range_sq = params.raised_min_range_m * params.raised_min_range_m;
   const double inverse_side = 1.0 / side;
-  // A cell is skipped when a lower bound on its distance, shrunk by these margins, is still
-  // above the best squared distance so far: every point in it would then be strictly farther
-  // in float arithmetic (relative error about 3e-7), so the result (nearest, ties to the
-  // smaller index) is the same as searching it. The absolute margin covers the rounding of the
-  // cell coordinates.
-  const double gap_margin_m = 1e-4 * side;
-  constexpr double kBoundShrink = 1.0 - 1e-5;
-  constexpr double kMinBoundSq = 1e-12;
   // A ground point closer than the radius to a clustered point lies within one square of it.
   const std::vector<std::uint8_t> near_clustered =
       mapped ? Dilate3x3(has_clustered, rows, stride) : std::vector<std::uint8_t>{};
+  // The search per ground cell: the clustered points of the cells within reach of the cell
+  // gathered once into a contiguous buffer, then every ground point of a run of consecutive
+  // ground points in the same cell (a scan's ground points come ring by ring, a few per cell in
+  // a row) compared with the whole buffer (every clustered point closer than the radius lies in
+  // it; the answer, nearest with ties to the smaller index, does not depend on the order).
+  detail::NearestBuffer buffer;
+  std::int64_t buffer_cell[3] = {0, 0, 0};
+  int buffer_reach = 0;  // 0: nothing gathered yet
+  const auto gather_column = [&](std::uint32_t k, std::int64_t cz, int reach) {
+    for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
+      if (grid.cell_z[c] < cz - reach) continue;
+      if (grid.cell_z[c] > cz + reach) break;
+      buffer.Append(grid, grid.cell_begin[c], grid.cell_begin[c + 1]);
+    }
+  };
+  const auto gather = [&](std::int64_t cx, std::int64_t cy, std::int64_t cz, int reach) {
+    buffer.Clear();
+    if (column_bits.Usable()) {
+      const std::int64_t y_first = std::max<std::int64_t>(cy - reach, 0);
+      const std::int64_t y_last = std::min(cy + reach, ny - 1);
+      for (std::int64_t x = std::max<std::int64_t>(cx - reach, 0);
+           y_first <= y_last && x <= std::min(cx + reach, nx - 1); ++x) {
+        // The occupied columns of the row segment have consecutive ids.
+        std::uint32_t k = 0;
+        for (std::uint64_t mask = column_bits.Row(x, y_first, y_last, k); mask != 0;
+             mask &= mask - 1U, ++k) {
+          gather_column(k, cz, reach);
+        }
+      }
+    } else {
+      for (std::int64_t x = cx - reach; x <= cx + reach; ++x) {
+        for (std::int64_t y = cy - reach; y <= cy + reach; ++y) {
+          const std::uint32_t k = grid.FindColumn(x, y);
+          if (k != detail::CellGrid::kNoColumn) gather_column(k, cz, reach);
+        }
+      }
+    }
+  };
   std::vector<std::pair<std::uint32_t, std::int32_t>> attached;  // (ground point, cluster)
   for (std::size_t g = 0; g < ground.size(); ++g) {
     if (mapped && near_clustered[ground_square[g]] == 0) continue;
@@ -216,74 +265,24 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
                         p.x() * p.x() + p.y() * p.y() >= raised_min_range_sq;
     const float radius_sq = raised ? raised_radius_sq : base_radius_sq;
     const int reach = raised ? raised_reach : 1;
-    double offset[3];
     std::int64_t cell[3];
     for (int a = 0; a < 3; ++a) {
-      offset[a] = (static_cast<double>(p[a]) - grid.origin_m[a]) * inverse_side;
-      cell[a] = FloorToInt(offset[a]);
+      cell[a] = FloorToInt((static_cast<double>(p[a]) - grid.origin_m[a]) * inverse_side);
     }
     const std::int64_t cx = cell[0];
     const std::int64_t cy = cell[1];
     const std::int64_t cz = cell[2];
     if (cz < -reach || cz >= grid.extent[2] + reach || !near_column(cx, cy, reach)) continue;
-    // gap_sq[a][d + reach]: the squared distance along axis a to the neighbour cells at offset d.
-    double gap_sq[3][5];
-    for (int a = 0; a < 3; ++a) {
-      const double below = (offset[a] - static_cast<double>(cell[a])) * side;
-      const double above = (static_cast<double>(cell[a] + 1) - offset[a]) * side;
-      gap_sq[a][reach] = 0.0;
-      for (int d = 1; d <= reach; ++d) {
-        const double b = below + (d - 1) * side - gap_margin_m;
-        const double u = above + (d - 1) * side - gap_margin_m;
-        gap_sq[a][reach - d] = b > 0.0 ? b * b : 0.0;
-        gap_sq[a][reach + d] = u > 0.0 ? u * u : 0.0;
-      }
+    if (reach != buffer_reach || cx != buffer_cell[0] || cy != buffer_cell[1] ||
+        cz != buffer_cell[2]) {
+      gather(cx, cy, cz, reach);
+      buffer_reach = reach;
+      buffer_cell[0] = cx;
+      buffer_cell[1] = cy;
+      buffer_cell[2] = cz;
     }
-    float best_sq = std::numeric_limits<float>::infinity();
-    std::uint32_t best = std::numeric_limits<std::uint32_t>::max();
-    const auto far = [&](double bound_sq) {
-      return bound_sq > kMinBoundSq &&
-             bound_sq * kBoundShrink > static_cast<double>(std::min(best_sq, radius_sq));
-    };
-    const auto search_column = [&](std::uint32_t k, std::int64_t dx, std::int64_t dy) {
-      const double gap_xy = gap_sq[0][dx + reach] + gap_sq[1][dy + reach];
-      if (far(gap_xy)) return;
-      for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
-        if (grid.cell_z[c] < cz - reach) continue;
-        if (grid.cell_z[c] > cz + reach) break;
-        if (far(gap_xy + gap_sq[2][grid.cell_z[c] - cz + reach])) continue;
-        detail::ScanCellForNearest(grid, c, p, radius_sq, best_sq, best);
-      }
-    };
-    // The own column first, so that a near point found there lets the others be skipped (the
-    // result, nearest with ties to the smaller index, does not depend on the order).
-    const bool own_inside = cx >= 0 && cy >= 0 && cx < nx && cy < ny;
-    if (column_bits.Usable()) {
-      std::uint32_t k = 0;
-      if (own_inside && column_bits.Row(cx, cy, cy, k) != 0) search_column(k, 0, 0);
-      const std::int64_t y_first = std::max<std::int64_t>(cy - reach, 0);
-      const std::int64_t y_last = std::min(cy + reach, ny - 1);
-      for (std::int64_t x = std::max<std::int64_t>(cx - reach, 0);
-           y_first <= y_last && x <= std::min(cx + reach, nx - 1); ++x) {
-        // The occupied columns of the row segment have consecutive ids.
-        for (std::uint64_t mask = column_bits.Row(x, y_first, y_last, k); mask != 0;
-             mask &= mask - 1U, ++k) {
-          const std::int64_t y = y_first + std::countr_zero(mask);
-          if (x != cx || y != cy) search_column(k, x - cx, y - cy);
-        }
-      }
-    } else {
-      for (std::int64_t dx = -reach; dx <= reach; ++dx) {
-        for (std::int64_t dy = -reach; dy <= reach; ++dy) {
-          const std::int64_t x = cx + dx;
-          const std::int64_t y = cy + dy;
-          if (x < 0 || y < 0 || x >= nx || y >= ny) continue;
-          const std::uint32_t k = grid.FindColumn(x, y);
-          if (k != detail::CellGrid::kNoColumn) search_column(k, dx, dy);
-        }
-      }
-    }
-    if (best != std::numeric_limits<std::uint32_t>::max()) attached.emplace_back(i, labels[best]);
+    const std::uint32_t best = buffer.Nearest(p, radius_sq);
+    if (best != detail::NearestBuffer::kNone) attached.emplace_back(i, labels[best]);
   }
   for (const auto& [i, cluster] : attached) labels[i] = cluster;
 }
