@@ -104,6 +104,54 @@ TEST(GroundRemnants, MatchesBruteForceOnRandomLabelledClouds) {
   }
 }
 
+TEST(GroundRemnants, MatchesBruteForceInScanOrderWithTies) {
+  // Points in scan order (ring by ring, 3-7 cm apart), so that runs of ground points share a
+  // cell and the search reuses the clustered points it gathered for the run; every tenth
+  // clustered point repeated at a later index with another cluster, so that nearest points tie
+  // (the smaller index wins).
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> jitter(-0.02F, 0.02F);
+    std::uniform_real_distribution<float> height(-0.3F, 0.3F);
+    std::uniform_int_distribution<int> label(-2, 3);
+    PointCloud cloud;
+    Labels labels;
+    for (int ring = 0; ring < 8; ++ring) {
+      const float range_m = 8.0F + 1.5F * static_cast<float>(ring);
+      for (int k = 0; k < 400; ++k) {
+        const float angle = 0.004F * static_cast<float>(k);
+        cloud.points.emplace_back(range_m * std::cos(angle) + jitter(rng),
+                                  range_m * std::sin(angle) + jitter(rng), height(rng));
+        labels.push_back(label(rng));
+      }
+    }
+    const std::size_t original = cloud.size();
+    int repeated = 0;
+    for (std::size_t i = 0; i < original; i += 10) {
+      if (labels[i] < 0) continue;
+      const Point3f copy = cloud.points[i];
+      cloud.points.push_back(copy);
+      labels.push_back(labels[i] + 1);
+      ++repeated;
+    }
+    ASSERT_GT(repeated, 100);
+    const GroundRemnantParams plain{.radius_m = 0.2F};
+    const GroundRemnantParams raised{.radius_m = 0.2F,
+                                     .raised_radius_m = 0.35F,
+                                     .raised_height_m = 0.12F,
+                                     .raised_min_range_m = 10.0F};
+    for (const GroundRemnantParams& params : {plain, raised}) {
+      const Labels expected = Oracle(cloud, labels, params);
+      Labels got = labels;
+      AttachGroundRemnants(cloud, params, got);
+      EXPECT_EQ(got, expected) << "seed " << seed;
+      int changed = 0;
+      for (std::size_t i = 0; i < got.size(); ++i) changed += got[i] != labels[i] ? 1 : 0;
+      EXPECT_GT(changed, 300) << "seed " << seed;
+    }
+  }
+}
+
 TEST(GroundRemnants, TyreBandJoinsTheCarAndTheRoadStaysGround) {
   PointCloud cloud;
   Labels labels;

@@ -59,7 +59,7 @@ class NearestBuffer {
   /// every squared distance is a float >= +0 (or +inf), ordered like its bits as an integer.
   [[nodiscard]] std::uint32_t Nearest(const Point3f& p, float radius_sq) {
     const std::size_t n = x_.size();
-    if (d_sq_.size() < n) d_sq_.resize(n);
+    if (d_sq_bits_.size() < n) d_sq_bits_.resize(n);
     const float px = p.x();
     const float py = p.y();
     const float pz = p.z();
@@ -69,15 +69,16 @@ class NearestBuffer {
       const float ey = y_[j] - py;
       const float ez = z_[j] - pz;
       const float d_sq = ex * ex + ey * ey + ez * ez;
-      d_sq_[j] = d_sq;
       const auto bits = std::bit_cast<std::int32_t>(d_sq);
+      d_sq_bits_[j] = bits;
       least = bits < least ? bits : least;
     }
-    const auto least_sq = std::bit_cast<float>(least);
-    if (!(least_sq < radius_sq)) return kNone;
+    if (!(std::bit_cast<float>(least) < radius_sq)) return kNone;
+    // The smallest index among the nearest (written without a branch, so that it vectorises).
     std::uint32_t best = kNone;
     for (std::size_t j = 0; j < n; ++j) {
-      const std::uint32_t tied = d_sq_[j] == least_sq ? index_[j] : kNone;
+      const std::uint32_t other = d_sq_bits_[j] == least ? 0U : kNone;
+      const std::uint32_t tied = index_[j] | other;
       best = tied < best ? tied : best;
     }
     return best;
@@ -88,7 +89,7 @@ class NearestBuffer {
   std::vector<float> y_;
   std::vector<float> z_;
   Indices index_;
-  std::vector<float> d_sq_;  // scratch: the distances of the last query
+  std::vector<std::int32_t> d_sq_bits_;  // scratch: the squared distances of the last query
 };
 
 }  // namespace lidarclust::detail

@@ -97,15 +97,15 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     const std::int32_t label = labels[i];
     const Point3f& p = cloud.points[i];
     // v * 0 is +-0 for a finite v and NaN otherwise: one comparison for the three isfinite.
-    const bool finite = p.x() * 0.0F + p.y() * 0.0F + p.z() * 0.0F == 0.0F;
+    const auto finite = [&p] { return p.x() * 0.0F + p.y() * 0.0F + p.z() * 0.0F == 0.0F; };
     if (label == kGround) {
-      if (!finite) continue;
+      if (!finite()) continue;
       ground_buffer[ground_count++] = i;
       low_f[0] = std::min(low_f[0], p.x());
       high_f[0] = std::max(high_f[0], p.x());
       low_f[1] = std::min(low_f[1], p.y());
       high_f[1] = std::max(high_f[1], p.y());
-    } else if (label >= 0 && finite) {
+    } else if (label >= 0 && finite()) {
       clustered_buffer[clustered_count++] = i;
     }
   }
@@ -131,9 +131,6 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   const std::int64_t stride = my + 2;
   const auto map_index = [&](std::int64_t sx, std::int64_t sy) {
     return static_cast<std::size_t>((sx + 1) * stride + sy + 1);
-  };
-  const auto square = [&](const Point3f& p, int a) {
-    return FloorToInt((static_cast<double>(p[a]) - low[a]) * inverse_map_side);
   };
   // top3: the highest ground point of the 3 x 3 squares around each square of the bordered map.
   // Each ground point's square is kept for the search below.
@@ -162,11 +159,19 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   }
   // Squares holding a clustered point low enough to be searched.
   std::vector<std::uint8_t> has_clustered(mapped ? static_cast<std::size_t>(rows * stride) : 0, 0);
+  // The square of coordinate v along axis a when it lies within one square of the map's
+  // (-1 .. squares), else -2: the truncation is the floor at v >= 0, and floor(v) = -1 for
+  // v in [-1, 0).
+  const auto near_square = [&](float v, int a, std::int64_t last) -> std::int64_t {
+    const double t = (static_cast<double>(v) - low[a]) * inverse_map_side;
+    if (!(t >= -1.0) || !(t < static_cast<double>(last + 1))) return -2;
+    return t >= 0.0 ? static_cast<std::int64_t>(t) : -1;
+  };
   const auto low_enough = [&](const Point3f& q) {
     if (!mapped) return true;
-    const std::int64_t sx = square(q, 0);
-    const std::int64_t sy = square(q, 1);
-    if (sx < -1 || sy < -1 || sx > mx || sy > my) return false;  // no ground square within one
+    const std::int64_t sx = near_square(q.x(), 0, mx);
+    const std::int64_t sy = near_square(q.y(), 1, my);
+    if (sx < -1 || sy < -1) return false;  // no ground square within one
     // The slack covers the float rounding of the distance test below.
     if (!(q.z() < top3[map_index(sx, sy)] + search_radius + kHeightSlackM)) return false;
     has_clustered[map_index(sx, sy)] = 1;
