@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -34,8 +36,8 @@ struct SquareMap {
 // points of its own square (the same float distances and tie rule as ScanCellForNearest).
 template <class ReachOf>
 void AdoptBySquares(const PointCloud& cloud, const FragmentAdoptionParams& params,
-                    const Indices& loose, const SquareMap& map, const ReachOf& reach_of,
-                    Labels& labels) {
+                    const Indices& loose, std::span<const std::uint32_t> clustered,
+                    const SquareMap& map, const ReachOf& reach_of, Labels& labels) {
   const auto nx = static_cast<std::int64_t>(map.squares_x);
   const auto ny = static_cast<std::int64_t>(map.squares_y);
   const auto square = [&](double v, int a) {
@@ -70,10 +72,9 @@ void AdoptBySquares(const PointCloud& cloud, const FragmentAdoptionParams& param
   }
   std::vector<float> best_sq(loose.size(), std::numeric_limits<float>::infinity());
   std::vector<std::uint32_t> best(loose.size(), std::numeric_limits<std::uint32_t>::max());
-  // The clustered points straight from the labels: one with a non-finite x or y fails the
-  // square test, one with a non-finite z every distance test (its d_sq is NaN or infinite).
-  for (std::uint32_t j = 0; j < labels.size(); ++j) {
-    if (labels[j] < 0) continue;
+  // Every clustered point, finite or not: one with a non-finite x or y fails the square test,
+  // one with a non-finite z every distance test (its d_sq is NaN or infinite).
+  for (const std::uint32_t j : clustered) {
     const Point3f& q = cloud.points[j];
     // floor(v) lies in [0, squares) exactly when v does (squares is a whole number), and then
     // the truncation is the floor: no libm call per clustered point.
@@ -120,9 +121,17 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
                                 " labels for a cloud of " + std::to_string(cloud.size()) +
                                 " points");
   }
+  // One pass over the labels: the finite loose points, and every clustered point (into a buffer
+  // left uninitialised beyond the ones written).
   Indices loose;
+  const auto clustered_buffer = std::make_unique_for_overwrite<std::uint32_t[]>(labels.size());
+  std::size_t clustered_count = 0;
   for (std::uint32_t i = 0; i < labels.size(); ++i) {
-    if (labels[i] == kUnassigned && cloud.points[i].allFinite()) loose.push_back(i);
+    if (labels[i] >= 0) {
+      clustered_buffer[clustered_count++] = i;
+    } else if (labels[i] == kUnassigned && cloud.points[i].allFinite()) {
+      loose.push_back(i);
+    }
   }
   if (loose.empty()) return;
   // Squares of kSquareM, each listing the loose points whose reach overlaps it: a clustered
@@ -154,13 +163,13 @@ void AdoptFragments(const PointCloud& cloud, const FragmentAdoptionParams& param
   const bool mapped = std::isfinite(squares_x * squares_y) &&
                       squares_x * squares_y <= static_cast<double>(kMaxSquares);
   if (mapped) {
-    AdoptBySquares(cloud, params, loose, SquareMap{low, max_reach, squares_x, squares_y}, reach_of,
-                   labels);
+    AdoptBySquares(cloud, params, loose, {clustered_buffer.get(), clustered_count},
+                   SquareMap{low, max_reach, squares_x, squares_y}, reach_of, labels);
     return;
   }
   Indices clustered;
-  for (std::uint32_t i = 0; i < labels.size(); ++i) {
-    if (labels[i] >= 0 && cloud.points[i].allFinite()) clustered.push_back(i);
+  for (std::size_t c = 0; c < clustered_count; ++c) {
+    if (cloud.points[clustered_buffer[c]].allFinite()) clustered.push_back(clustered_buffer[c]);
   }
   if (clustered.empty()) return;
   // Beyond kMaxSquares (a loose point far out): an index of the clustered points, cells of side

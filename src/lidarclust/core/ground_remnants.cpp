@@ -265,19 +265,22 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     if (mapped && near_clustered[ground_square[g]] == 0) continue;
     const std::uint32_t i = ground[g];
     const Point3f& p = cloud.points[i];
+    const auto cell_of = [&](int a) {
+      return FloorToInt((static_cast<double>(p[a]) - grid.origin_m[a]) * inverse_side);
+    };
+    const std::int64_t cx = cell_of(0);
+    const std::int64_t cy = cell_of(1);
+    // The columns within the larger reach first (they include those within the smaller one):
+    // most ground points near a cluster's square are rejected before the raised test.
+    if (!near_column(cx, cy, raised_reach)) continue;
     const bool raised = !negated_bottom3.empty() &&
                         p.z() + negated_bottom3[ground_square[g]] >= params.raised_height_m &&
                         p.x() * p.x() + p.y() * p.y() >= raised_min_range_sq;
     const float radius_sq = raised ? raised_radius_sq : base_radius_sq;
     const int reach = raised ? raised_reach : 1;
-    std::int64_t cell[3];
-    for (int a = 0; a < 3; ++a) {
-      cell[a] = FloorToInt((static_cast<double>(p[a]) - grid.origin_m[a]) * inverse_side);
-    }
-    const std::int64_t cx = cell[0];
-    const std::int64_t cy = cell[1];
-    const std::int64_t cz = cell[2];
-    if (cz < -reach || cz >= grid.extent[2] + reach || !near_column(cx, cy, reach)) continue;
+    const std::int64_t cz = cell_of(2);
+    if (cz < -reach || cz >= grid.extent[2] + reach) continue;
+    if (reach != raised_reach && !near_column(cx, cy, reach)) continue;
     if (reach != buffer_reach || cx != buffer_cell[0] || cy != buffer_cell[1] ||
         cz != buffer_cell[2]) {
       gather(cx, cy, cz, reach);
