@@ -3,9 +3,10 @@
 /// remnants, fragment adoption): one cell of a CellGrid, or a buffer of a few cells' points.
 
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <vector>
+#include <memory>
 
 #include "lidarclust/core/point_cloud.hpp"
 #include "lidarclust/core/voxel_hash.hpp"
@@ -38,28 +39,40 @@ class NearestBuffer {
   /// No point closer than the radius.
   static constexpr std::uint32_t kNone = 0xFFFFFFFFU;
 
-  /// Empties the buffer (its storage is kept).
-  void Clear() {
-    x_.clear();
-    y_.clear();
-    z_.clear();
-    index_.clear();
-  }
+  /// A buffer for up to `capacity` points (its storage allocated once, left uninitialised).
+  explicit NearestBuffer(std::size_t capacity)
+      : x_(std::make_unique_for_overwrite<float[]>(capacity + kLanes)),
+        y_(std::make_unique_for_overwrite<float[]>(capacity + kLanes)),
+        z_(std::make_unique_for_overwrite<float[]>(capacity + kLanes)),
+        index_(std::make_unique_for_overwrite<std::uint32_t[]>(capacity + kLanes)),
+        d_sq_bits_(std::make_unique_for_overwrite<std::int32_t[]>(capacity + kLanes)) {}
 
-  /// Appends the sorted points begin .. end - 1 of `grid`.
+  /// Empties the buffer.
+  void Clear() { size_ = 0; }
+
+  /// Appends the sorted points begin .. end - 1 of `grid` (at most the capacity in all).
   void Append(const CellGrid& grid, std::uint32_t begin, std::uint32_t end) {
-    x_.insert(x_.end(), grid.x.begin() + begin, grid.x.begin() + end);
-    y_.insert(y_.end(), grid.y.begin() + begin, grid.y.begin() + end);
-    z_.insert(z_.end(), grid.z.begin() + begin, grid.z.begin() + end);
-    index_.insert(index_.end(), grid.cloud_index.begin() + begin, grid.cloud_index.begin() + end);
+    for (std::uint32_t j = begin; j < end; ++j, ++size_) {
+      x_[size_] = grid.x[j];
+      y_[size_] = grid.y[j];
+      z_[size_] = grid.z[j];
+      index_[size_] = grid.cloud_index[j];
+    }
   }
 
   /// The cloud index of the buffered point nearest to `p` and closer than sqrt(radius_sq) (a
   /// tie to the smaller cloud index), or kNone. The buffered points and `p` are finite, so
   /// every squared distance is a float >= +0 (or +inf), ordered like its bits as an integer.
   [[nodiscard]] std::uint32_t Nearest(const Point3f& p, float radius_sq) {
-    const std::size_t n = x_.size();
-    if (d_sq_bits_.size() < n) d_sq_bits_.resize(n);
+    // Padded to whole vectors with points at infinity (their distance +inf, never within the
+    // radius), so that no scalar remainder loop runs.
+    const std::size_t n = (size_ + kLanes - 1) / kLanes * kLanes;
+    for (std::size_t t = 0; t + 1 < kLanes; ++t) {  // kLanes - 1 slots, whatever the size
+      x_[size_ + t] = std::numeric_limits<float>::infinity();
+      y_[size_ + t] = 0.0F;
+      z_[size_ + t] = 0.0F;
+      index_[size_ + t] = kNone;
+    }
     const float px = p.x();
     const float py = p.y();
     const float pz = p.z();
@@ -85,11 +98,14 @@ class NearestBuffer {
   }
 
  private:
-  std::vector<float> x_;
-  std::vector<float> y_;
-  std::vector<float> z_;
-  Indices index_;
-  std::vector<std::int32_t> d_sq_bits_;  // scratch: the squared distances of the last query
+  static constexpr std::size_t kLanes = 4;  // floats per SSE vector
+
+  std::unique_ptr<float[]> x_;
+  std::unique_ptr<float[]> y_;
+  std::unique_ptr<float[]> z_;
+  std::unique_ptr<std::uint32_t[]> index_;
+  std::unique_ptr<std::int32_t[]> d_sq_bits_;  // scratch: the squared distances of the last query
+  std::size_t size_ = 0;
 };
 
 }  // namespace lidarclust::detail

@@ -227,7 +227,7 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   // ground points in the same cell (a scan's ground points come ring by ring, a few per cell in
   // a row) compared with the whole buffer (every clustered point closer than the radius lies in
   // it; the answer, nearest with ties to the smaller index, does not depend on the order).
-  detail::NearestBuffer buffer;
+  detail::NearestBuffer buffer(grid.PointCount());
   std::int64_t buffer_cell[3] = {0, 0, 0};
   int buffer_reach = 0;  // 0: nothing gathered yet
   const auto gather_column = [&](std::uint32_t k, std::int64_t cz, int reach) {
