@@ -105,24 +105,27 @@ TEST(GroundRemnants, MatchesBruteForceOnRandomLabelledClouds) {
 }
 
 TEST(GroundRemnants, MatchesBruteForceInScanOrderWithTies) {
-  // Points in scan order (ring by ring, 3-7 cm apart), so that runs of ground points share a
-  // cell and the search reuses the clustered points it gathered for the run; every tenth
-  // clustered point repeated at a later index with another cluster, so that nearest points tie
-  // (the smaller index wins).
+  // Points in scan order (rings 0.25 m apart across the raised radius's minimum range, points
+  // about 5 cm apart along a ring), so that runs of ground points share a cell and the search
+  // reuses the clustered points it gathered for the run, raised and plain points alternating
+  // within a run; clustered points sparse, so that the nearest is often beyond the next cell;
+  // every tenth clustered point repeated at a later index with another cluster, so that nearest
+  // points tie (the smaller index wins).
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> jitter(-0.02F, 0.02F);
     std::uniform_real_distribution<float> height(-0.3F, 0.3F);
-    std::uniform_int_distribution<int> label(-2, 3);
+    std::uniform_int_distribution<int> kind(0, 99);
     PointCloud cloud;
     Labels labels;
-    for (int ring = 0; ring < 8; ++ring) {
-      const float range_m = 8.0F + 1.5F * static_cast<float>(ring);
+    for (int ring = 0; ring < 10; ++ring) {
+      const float range_m = 9.0F + 0.25F * static_cast<float>(ring);
       for (int k = 0; k < 400; ++k) {
-        const float angle = 0.004F * static_cast<float>(k);
+        const float angle = 0.005F * static_cast<float>(k);
         cloud.points.emplace_back(range_m * std::cos(angle) + jitter(rng),
                                   range_m * std::sin(angle) + jitter(rng), height(rng));
-        labels.push_back(label(rng));
+        const int u = kind(rng);
+        labels.push_back(u < 75 ? kGround : u < 85 ? kUnassigned : u % 4);
       }
     }
     const std::size_t original = cloud.size();
@@ -134,7 +137,7 @@ TEST(GroundRemnants, MatchesBruteForceInScanOrderWithTies) {
       labels.push_back(labels[i] + 1);
       ++repeated;
     }
-    ASSERT_GT(repeated, 100);
+    ASSERT_GT(repeated, 40);
     const GroundRemnantParams plain{.radius_m = 0.2F};
     const GroundRemnantParams raised{.radius_m = 0.2F,
                                      .raised_radius_m = 0.35F,
