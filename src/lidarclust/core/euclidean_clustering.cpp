@@ -208,8 +208,10 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
   }
   // Every band's points in one pass: a point's first band is the first whose grid ends above
   // its range, its last the last whose low edge is not above it. first_band[q]: the first band
-  // whose grid ends above q steps (a point's first band is never before it).
-  const double step = std::max(0.5, max_range_m / 4096.0);
+  // whose grid ends above q steps (a point's first band is never before it). Steps of 1/8 m
+  // (bands are metres wide): the scan past the table's band is rarely taken, so rarely
+  // mispredicted.
+  const double step = std::max(0.125, max_range_m / 4096.0);
   const double inverse_step = 1.0 / step;
   std::vector<std::size_t> first_band(static_cast<std::size_t>(max_range_m * inverse_step) + 1);
   for (std::size_t q = 0, b = 0; q < first_band.size(); ++q) {
