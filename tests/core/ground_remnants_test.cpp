@@ -60,6 +60,20 @@ Labels Oracle(const PointCloud& cloud, const Labels& labels, const GroundRemnant
   return out;
 }
 
+// AttachGroundRemnants on a copy of `labels`, expected equal to the oracle and to relabel more
+// than `min_changed` points; returns its labels.
+Labels ExpectOracleResult(const PointCloud& cloud, const Labels& labels,
+                          const GroundRemnantParams& params, std::uint32_t seed, int min_changed) {
+  const Labels expected = Oracle(cloud, labels, params);
+  Labels got = labels;
+  AttachGroundRemnants(cloud, params, got);
+  EXPECT_EQ(got, expected) << "seed " << seed;
+  int changed = 0;
+  for (std::size_t i = 0; i < got.size(); ++i) changed += got[i] != labels[i] ? 1 : 0;
+  EXPECT_GT(changed, min_changed) << "seed " << seed;
+  return got;
+}
+
 TEST(GroundRemnants, MatchesBruteForceOnRandomLabelledClouds) {
   for (std::uint32_t seed = 1; seed <= 4; ++seed) {
     std::mt19937 rng(seed);
@@ -79,13 +93,7 @@ TEST(GroundRemnants, MatchesBruteForceOnRandomLabelledClouds) {
                                      .raised_height_m = 0.9F,
                                      .raised_min_range_m = 2.0F};
     for (const GroundRemnantParams& params : {plain, raised}) {
-      const Labels expected = Oracle(cloud, labels, params);
-      Labels got = labels;
-      AttachGroundRemnants(cloud, params, got);
-      EXPECT_EQ(got, expected) << "seed " << seed;
-      int changed = 0;
-      for (std::size_t i = 0; i < got.size(); ++i) changed += got[i] != labels[i] ? 1 : 0;
-      EXPECT_GT(changed, 50) << "seed " << seed;
+      const Labels got = ExpectOracleResult(cloud, labels, params, seed, 50);
       EXPECT_EQ(got[7], kGround);
     }
     // The raised radius reaches points the plain one does not (and only those above the band).
@@ -144,13 +152,7 @@ TEST(GroundRemnants, MatchesBruteForceInScanOrderWithTies) {
                                      .raised_height_m = 0.12F,
                                      .raised_min_range_m = 10.0F};
     for (const GroundRemnantParams& params : {plain, raised}) {
-      const Labels expected = Oracle(cloud, labels, params);
-      Labels got = labels;
-      AttachGroundRemnants(cloud, params, got);
-      EXPECT_EQ(got, expected) << "seed " << seed;
-      int changed = 0;
-      for (std::size_t i = 0; i < got.size(); ++i) changed += got[i] != labels[i] ? 1 : 0;
-      EXPECT_GT(changed, 300) << "seed " << seed;
+      (void)ExpectOracleResult(cloud, labels, params, seed, 300);
     }
   }
 }
