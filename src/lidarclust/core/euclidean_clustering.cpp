@@ -229,7 +229,10 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
   };
   auto band_span = std::make_unique_for_overwrite<BandSpan[]>(cloud.size());
   for (std::size_t k = 0; k < subset.size(); ++k) {
-    if (!std::isfinite(range_m[k])) continue;
+    if (!std::isfinite(range_m[k])) {
+      band_span[subset[k]] = {1, 0};  // in no band
+      continue;
+    }
     std::size_t b = first_band[static_cast<std::size_t>(double{range_m[k]} * inverse_step)];
     while (b < grid_end.size() && double{range_m[k]} >= grid_end[b]) ++b;
     const Point3f& p = cloud.points[subset[k]];
@@ -279,7 +282,8 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
     if (band_root[e] != e) forest.UniteUnshared(e, band_root[e]);
   }
   // The cell of each point in the band before (written before it is read: a point's bands are
-  // consecutive, so one past its first was preceded by the band before).
+  // consecutive, so one past its first was preceded by the band before). After the last band it
+  // is each point's cell in its home band (its last).
   auto previous_cell = std::make_unique_for_overwrite<std::uint32_t[]>(cloud.size());
   for (std::size_t b = 0; b < grids.size(); ++b) {
     const detail::CellGrid& grid = grids[b];
@@ -292,40 +296,29 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
       }
     }
   }
-  previous_cell.reset();
-  // Per set (on its root): the number of points and the smallest cloud index, each point
-  // counted in its home band only.
+  const std::uint32_t* home_cell = previous_cell.get();
+  const auto in_a_band = [&](std::uint32_t q) { return band_span[q].first <= band_span[q].last; };
+  // Per set (on its root): the number of points and the smallest cloud index, each point counted
+  // once (at its home cell), in subset order.
+  std::vector<std::uint32_t> root(band_root.size());
+  for (std::uint32_t e = 0; e < root.size(); ++e) root[e] = forest.Find(e);
   std::vector<std::uint32_t> set_size(band_root.size(), 0);
   std::vector<std::uint32_t> first_index(band_root.size(),
                                          std::numeric_limits<std::uint32_t>::max());
-  const auto home = [&](std::size_t b, std::uint32_t j) {
-    return band_span[grids[b].cloud_index[j]].last == b;
-  };
-  for (std::size_t b = 0; b < grids.size(); ++b) {
-    const detail::CellGrid& grid = grids[b];
-    for (std::uint32_t c = 0; c < grid.CellCount(); ++c) {
-      const std::uint32_t root = forest.Find(first_cell[b] + c);
-      for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
-        if (!home(b, j)) continue;
-        ++set_size[root];
-        first_index[root] = std::min(first_index[root], grid.cloud_index[j]);
-      }
-    }
+  for (const std::uint32_t q : subset) {
+    if (!in_a_band(q)) continue;
+    const std::uint32_t r = root[home_cell[q]];
+    ++set_size[r];
+    first_index[r] = std::min(first_index[r], q);
   }
   const std::vector<std::int32_t> id =
-      detail::NumberSets(forest, first_index, [&](std::uint32_t root) {
-        return set_size[root] > 0 && set_size[root] >= params.min_points &&
-               set_size[root] <= params.max_points;
+      detail::NumberSets(forest, first_index, [&](std::uint32_t r) {
+        return set_size[r] > 0 && set_size[r] >= params.min_points &&
+               set_size[r] <= params.max_points;
       });
   Labels labels(cloud.size(), kUnassigned);
-  for (std::size_t b = 0; b < grids.size(); ++b) {
-    const detail::CellGrid& grid = grids[b];
-    for (std::uint32_t c = 0; c < grid.CellCount(); ++c) {
-      const std::int32_t cell_id = id[first_cell[b] + c];
-      for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
-        if (home(b, j)) labels[grid.cloud_index[j]] = cell_id;
-      }
-    }
+  for (const std::uint32_t q : subset) {
+    if (in_a_band(q)) labels[q] = id[home_cell[q]];
   }
   return labels;
 }
