@@ -235,6 +235,11 @@ TEST(EuclideanClusters, EmptySinglePointAndNonFinite) {
   one.min_points = 3;
   EXPECT_EQ(EuclideanClusters(cloud, AllIndices(cloud.size()), one),
             (Labels{0, kUnassigned, 0, kUnassigned, 0}));
+  one.tolerance_growth_per_m = 0.015F;  // the range bands: non-finite points in none of them
+  EXPECT_EQ(EuclideanClusters(cloud, AllIndices(cloud.size()), one),
+            (Labels{0, kUnassigned, 0, kUnassigned, 0}));
+  EXPECT_EQ(EuclideanClusters(cloud, {4, 3, 2, 1, 0}, one),
+            (Labels{0, kUnassigned, 0, kUnassigned, 0}));
 }
 
 TEST(EuclideanClusters, AllGroundMeansAnEmptySubsetAndNoCluster) {
