@@ -1,5 +1,7 @@
 #include "lidarclust/core/ground_regionwise.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -50,6 +52,48 @@ RegionGroundSummary Summarize(const detail::BinDecisions& decisions) {
   return summary;
 }
 
+/// Marks the points of bin b less than `limit` above `plane` (or below it), or, with
+/// kTwoPlanes, above either plane, as ground (1) in `is_ground` (by subset position); returns
+/// how many. The distances of a block go in one loop that vectorises (the plane's
+/// coefficients in locals, the marks as 32-bit words, so no store can alias them), then a
+/// plain loop scatters the marks.
+template <bool kTwoPlanes>
+std::size_t LabelBin(const detail::BinnedPoints& binned, std::uint32_t b,
+                     const detail::BinPlane& plane, const detail::BinPlane& upper, float limit,
+                     std::uint8_t* is_ground) {
+  const float ax = plane.normal.x();
+  const float ay = plane.normal.y();
+  const float az = plane.normal.z();
+  const float ad = plane.offset;
+  const float bx = upper.normal.x();
+  const float by = upper.normal.y();
+  const float bz = upper.normal.z();
+  const float bd = upper.offset;
+  constexpr std::uint32_t kBlock = 256;
+  std::array<std::uint32_t, kBlock> mark{};
+  std::size_t count = 0;
+  const std::uint32_t last = binned.begin[b + 1];
+  for (std::uint32_t start = binned.begin[b]; start < last; start += kBlock) {
+    const std::uint32_t m = std::min(kBlock, last - start);
+    const float* x = binned.x.data() + start;
+    const float* y = binned.y.data() + start;
+    const float* z = binned.z.data() + start;
+    std::uint32_t marked = 0;
+    for (std::uint32_t j = 0; j < m; ++j) {
+      // The same sums, in the same order, as BinPlane::Distance.
+      std::uint32_t g = ax * x[j] + ay * y[j] + az * z[j] + ad < limit ? 1U : 0U;
+      if constexpr (kTwoPlanes) g |= bx * x[j] + by * y[j] + bz * z[j] + bd < limit ? 1U : 0U;
+      mark[j] = g;
+      marked += g;
+    }
+    const std::uint32_t* position = binned.position.data() + start;
+    for (std::uint32_t j = 0; j < m; ++j)
+      is_ground[position[j]] = static_cast<std::uint8_t>(mark[j]);
+    count += marked;
+  }
+  return count;
+}
+
 }  // namespace
 
 GroundSegmentation SegmentGroundRegionwise(const PointCloud& cloud, const Indices& subset,
@@ -69,28 +113,17 @@ GroundSegmentation SegmentGroundRegionwise(const PointCloud& cloud, const Indice
   std::vector<std::uint8_t>& is_ground = workspace.is_ground;
   is_ground.assign(subset.size(), 0);
   const float limit = params.plane_distance_m;
+  std::size_t ground_count = 0;
   for (std::uint32_t b = 0; b < grid.BinCount(); ++b) {
     const bool own = decisions.verdicts[b] == detail::BinVerdict::kGround;
     if (!own && !decisions.borrowed_planes[b].valid) continue;
     const detail::BinPlane& plane = own ? decisions.planes[b] : decisions.borrowed_planes[b];
     const detail::BinPlane& upper = decisions.upper_planes[b];
-    if (own && upper.valid) {
-      // Near or below either plane: one pass over the bin for both.
-      for (std::uint32_t i = binned.begin[b]; i < binned.begin[b + 1]; ++i) {
-        const bool lower_ground = plane.Distance(binned.x[i], binned.y[i], binned.z[i]) < limit;
-        const bool upper_ground = upper.Distance(binned.x[i], binned.y[i], binned.z[i]) < limit;
-        is_ground[binned.position[i]] = lower_ground || upper_ground ? 1 : 0;
-      }
-      continue;
-    }
-    for (std::uint32_t i = binned.begin[b]; i < binned.begin[b + 1]; ++i) {
-      is_ground[binned.position[i]] =
-          plane.Distance(binned.x[i], binned.y[i], binned.z[i]) < limit ? 1 : 0;
-    }
+    ground_count += own && upper.valid
+                        ? LabelBin<true>(binned, b, plane, upper, limit, is_ground.data())
+                        : LabelBin<false>(binned, b, plane, upper, limit, is_ground.data());
   }
 
-  std::size_t ground_count = 0;
-  for (const auto g : is_ground) ground_count += g;
   // Branch-free partition: every index is written to both outputs, and only the cursor of its
   // side moves on (one spare slot at each end, dropped afterwards).
   GroundSegmentation out;

@@ -157,20 +157,32 @@ BinPlane FitBinPlane(const float* x, const float* y, const float* z, std::size_t
 BinPlane FitUpperPlane(const float* x, const float* y, const float* z, std::size_t n,
                        const BinPlane& lower, float max_height, const BinFitSettings& settings,
                        FitScratch& scratch) {
-  // The candidates first, compacted: most points above the first plane are far above it.
-  scratch.x.resize(n);
-  scratch.y.resize(n);
-  scratch.z.resize(n);
-  std::size_t kept = 0;
+  // The candidates first, compacted: most points above the first plane are far above it. Their
+  // marks in one loop that vectorises (the plane's coefficients in locals), then a copy of the
+  // few marked points.
   const float min_height = settings.plane_distance_m;
   const float max_candidate = max_height + settings.plane_distance_m;
+  const float ax = lower.normal.x();
+  const float ay = lower.normal.y();
+  const float az = lower.normal.z();
+  const float ad = lower.offset;
+  std::vector<float>& mark = scratch.weights;
+  mark.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const float d = lower.Distance(x[i], y[i], z[i]);
-    scratch.x[kept] = x[i];
-    scratch.y[kept] = y[i];
-    scratch.z[kept] = z[i];
-    kept += d >= min_height && d < max_candidate ? 1 : 0;
+    // The same sums, in the same order, as BinPlane::Distance.
+    const float d = ax * x[i] + ay * y[i] + az * z[i] + ad;
+    mark[i] = d >= min_height && d < max_candidate ? 1.0F : 0.0F;
   }
+  scratch.x.clear();
+  scratch.y.clear();
+  scratch.z.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (mark[i] == 0.0F) continue;
+    scratch.x.push_back(x[i]);
+    scratch.y.push_back(y[i]);
+    scratch.z.push_back(z[i]);
+  }
+  const std::size_t kept = scratch.x.size();
   if (kept < 3) return {};
   const float* cx = scratch.x.data();
   const float* cy = scratch.y.data();
