@@ -157,26 +157,36 @@ float SortedLowestMedian(std::vector<float> kept, std::uint32_t lowest) {
 }
 
 TEST(LowestMedian, EqualsTheSortedOrderStatisticWithTies) {
+  // Sizes below and above the 16 lanes of the bounding pass, up to a few thousand values; ties,
+  // values sorted either way (every low value in one lane, or in the last ones), NaNs and values
+  // rejected by index, order statistics below and above 16.
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> coarse(-6, 6);  // many ties
   std::uniform_real_distribution<float> fine(-2.0F, 2.0F);
   std::vector<float> spill;
-  for (int trial = 0; trial < 3000; ++trial) {
-    const std::size_t n = static_cast<std::size_t>(trial % 97);
+  for (int trial = 0; trial < 4000; ++trial) {
+    const std::size_t n = static_cast<std::size_t>(trial % 97) + (trial % 7 == 0 ? 2000 : 0);
     std::vector<float> values(n);
     for (auto& v : values) {
       v = trial % 2 == 0 ? static_cast<float>(coarse(rng)) * 0.25F : fine(rng);
     }
     if (trial % 5 == 0) std::sort(values.begin(), values.end(), std::greater<>());
+    if (trial % 5 == 1) std::sort(values.begin(), values.end());
+    if (trial % 4 == 0) {
+      for (std::size_t i = 0; i < n; i += 11) values[i] = std::nanf("");
+    }
     const float floor = trial % 3 == 0 ? -1.0F : -1e30F;
-    const std::uint32_t lowest = std::array<std::uint32_t, 6>{1, 2, 10, 20, 63, 64}[trial % 6];
+    const std::size_t skip = trial % 8 == 3 ? 3 : 0;  // every third value rejected by index
+    const std::uint32_t lowest = std::array<std::uint32_t, 7>{1, 2, 10, 20, 31, 63, 64}[trial % 7];
+    const auto accept = [&](std::size_t i, float v) {
+      return v >= floor && (skip == 0 || i % skip != 0);
+    };
     std::vector<float> kept;
-    for (const float v : values) {
-      if (v >= floor) kept.push_back(v);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (accept(i, values[i])) kept.push_back(values[i]);
     }
     const float got = LowestMedian(
-        n, [&](std::size_t i) { return values[i]; },
-        [&](std::size_t, float v) { return v >= floor; }, lowest, spill);
+        n, [&](std::size_t i) { return values[i]; }, accept, lowest, spill);
     const float want = SortedLowestMedian(kept, lowest);
     if (std::isnan(want)) {
       EXPECT_TRUE(std::isnan(got)) << trial;

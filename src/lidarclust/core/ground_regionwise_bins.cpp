@@ -113,8 +113,9 @@ Eigen::Vector3f InnerReferenceNormal(const ConcentricZoneGrid& grid, const BinDe
 float LowestMedianAbove(const BinPlane& plane, const float* x, const float* y, const float* z,
                         std::size_t n, const RegionGroundParams& params, FitScratch& scratch) {
   const float floor = -params.noise_below_ground_m;
+  const BinPlane local = plane;  // a copy no store can alias, so that the pass vectorises
   return LowestMedian(
-      n, [&](std::size_t i) { return plane.Distance(x[i], y[i], z[i]); },
+      n, [&](std::size_t i) { return local.Distance(x[i], y[i], z[i]); },
       [&](std::size_t, float h) { return h >= floor; }, params.seed_lowest_points, scratch.heights);
 }
 

@@ -187,8 +187,9 @@ BinPlane FitUpperPlane(const float* x, const float* y, const float* z, std::size
   const float* cx = scratch.x.data();
   const float* cy = scratch.y.data();
   const float* cz = scratch.z.data();
+  const BinPlane local = lower;  // a copy no store can alias, so that the passes vectorise
   return FitLayer(
-      cx, cy, cz, kept, [&](std::size_t i) { return lower.Distance(cx[i], cy[i], cz[i]); },
+      cx, cy, cz, kept, [&](std::size_t i) { return local.Distance(cx[i], cy[i], cz[i]); },
       [](std::size_t) { return true; }, min_height, settings, 0.0, scratch);
 }
 

@@ -4,6 +4,7 @@
 /// the plane, iterated.
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -67,20 +68,54 @@ struct FitScratch {
 /// The median of the lowest values: of the values value(i), i < n, that accept(i, value) keeps
 /// (never NaN), the (min(kept, lowest_points) / 2)-th smallest, counted from 0; NaN when none
 /// is kept. The kept values go through `heights`.
+///
+/// Two passes instead of a selection over every kept value: the first, which vectorises, writes
+/// the values (NaN for those not kept) and takes the smallest kept value of each of 16 lanes
+/// (the points i with i % 16 = lane). When the order statistic wanted, k, is below 16, the k-th
+/// smallest of the lane minima, T, bounds it: the k + 1 lanes whose minimum is at most T hold
+/// k + 1 distinct kept values at most T. The second pass keeps the values at most T (every
+/// value below the k-th smallest is among them), and std::nth_element selects among those few.
 template <typename Value, typename Accept>
 [[nodiscard]] float LowestMedian(std::size_t n, Value value, Accept accept,
                                  std::uint32_t lowest_points, std::vector<float>& heights) {
+  constexpr std::size_t kMinLanes = 16;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   heights.resize(n);
+  float* h = heights.data();
+  std::array<float, kMinLanes> lane_min;
+  lane_min.fill(kInf);
   std::size_t kept = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  const auto take = [&](std::size_t lane, std::size_t i) {
     const float v = value(i);
-    heights[kept] = v;
-    kept += accept(i, v) ? 1 : 0;
+    const bool keep = accept(i, v);
+    const float t = keep ? v : kNaN;
+    h[i] = t;
+    lane_min[lane] = t < lane_min[lane] ? t : lane_min[lane];  // false for NaN
+    kept += keep ? 1 : 0;
+  };
+  std::size_t i = 0;
+  for (; i + kMinLanes <= n; i += kMinLanes) {
+    for (std::size_t lane = 0; lane < kMinLanes; ++lane) take(lane, i + lane);
   }
-  if (kept == 0) return std::numeric_limits<float>::quiet_NaN();
-  const auto middle =
-      heights.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(kept, lowest_points) / 2);
-  std::nth_element(heights.begin(), middle, heights.begin() + static_cast<std::ptrdiff_t>(kept));
+  for (std::size_t lane = 0; i < n; ++i, ++lane) take(lane, i);
+  if (kept == 0) return kNaN;
+  const std::size_t k = std::min<std::size_t>(kept, lowest_points) / 2;
+  float bound = kInf;
+  if (k < kMinLanes) {
+    std::nth_element(lane_min.begin(), lane_min.begin() + static_cast<std::ptrdiff_t>(k),
+                     lane_min.end());
+    bound = lane_min[k];
+  }
+  // In place: the j-th value kept lies at or after position j.
+  std::size_t low = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const float v = h[j];
+    h[low] = v;
+    low += v <= bound ? 1 : 0;  // false for NaN
+  }
+  const auto middle = heights.begin() + static_cast<std::ptrdiff_t>(k);
+  std::nth_element(heights.begin(), middle, heights.begin() + static_cast<std::ptrdiff_t>(low));
   return *middle;
 }
 
