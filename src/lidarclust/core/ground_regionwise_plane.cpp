@@ -45,6 +45,11 @@ Moments SelectedMoments(const float* x, const float* y, const float* z, std::siz
   };
   std::size_t i = 0;
   for (; i + kLanes <= n; i += kLanes) {
+    // A block of kLanes points none of which is kept adds only zeros (+0 or -0, and no sum is
+    // ever -0: it starts at +0, and x + (-x) is +0), which change no sum: skipped.
+    float kept = 0.0F;
+    for (std::size_t lane = 0; lane < kLanes; ++lane) kept += keep(i + lane);
+    if (kept == 0.0F) continue;
     for (std::size_t lane = 0; lane < kLanes; ++lane) add(lane, i + lane);
   }
   for (std::size_t lane = 0; i < n; ++i, ++lane) add(lane, i);
