@@ -181,12 +181,21 @@ BinPlane FitUpperPlane(const float* x, const float* y, const float* z, std::size
   scratch.x.clear();
   scratch.y.clear();
   scratch.z.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (mark[i] == 0.0F) continue;
+  const auto copy = [&](std::size_t i) {
+    if (mark[i] == 0.0F) return;
     scratch.x.push_back(x[i]);
     scratch.y.push_back(y[i]);
     scratch.z.push_back(z[i]);
+  };
+  constexpr std::size_t kBlock = 8;  // blocks with no mark (the marks are 0 or 1) skipped
+  std::size_t i = 0;
+  for (; i + kBlock <= n; i += kBlock) {
+    float marked = 0.0F;
+    for (std::size_t k = 0; k < kBlock; ++k) marked += mark[i + k];
+    if (marked == 0.0F) continue;
+    for (std::size_t k = 0; k < kBlock; ++k) copy(i + k);
   }
+  for (; i < n; ++i) copy(i);
   const std::size_t kept = scratch.x.size();
   if (kept < 3) return {};
   const float* cx = scratch.x.data();

@@ -107,13 +107,30 @@ template <typename Value, typename Accept>
                      lane_min.end());
     bound = lane_min[k];
   }
-  // In place: the j-th value kept lies at or after position j.
+  // In place: the j-th value kept lies at or after position j. A block of 16 values whose
+  // smallest is above the bound (or that holds only NaNs) has none to keep: skipped.
   std::size_t low = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    const float v = h[j];
-    h[low] = v;
-    low += v <= bound ? 1 : 0;  // false for NaN
+  std::size_t j = 0;
+  const auto compact = [&](std::size_t end) {
+    for (; j < end; ++j) {
+      const float v = h[j];
+      h[low] = v;
+      low += v <= bound ? 1 : 0;  // false for NaN
+    }
+  };
+  for (; j + kMinLanes <= n;) {
+    float smallest = kInf;
+    for (std::size_t lane = 0; lane < kMinLanes; ++lane) {
+      const float v = h[j + lane];
+      smallest = v < smallest ? v : smallest;  // false for NaN
+    }
+    if (smallest <= bound) {
+      compact(j + kMinLanes);
+    } else {
+      j += kMinLanes;
+    }
   }
+  compact(n);
   const auto middle = heights.begin() + static_cast<std::ptrdiff_t>(k);
   std::nth_element(heights.begin(), middle, heights.begin() + static_cast<std::ptrdiff_t>(low));
   return *middle;
