@@ -1,6 +1,7 @@
 #include "lidarclust/core/ground_regionwise_plane.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -47,9 +48,11 @@ Moments SelectedMoments(const float* x, const float* y, const float* z, std::siz
   for (; i + kLanes <= n; i += kLanes) {
     // A block of kLanes points none of which is kept adds only zeros (+0 or -0, and no sum is
     // ever -0: it starts at +0, and x + (-x) is +0), which change no sum: skipped.
-    float kept = 0.0F;
-    for (std::size_t lane = 0; lane < kLanes; ++lane) kept += keep(i + lane);
-    if (kept == 0.0F) continue;
+    std::uint32_t kept = 0;  // the weights' bits or-ed (+0 has none), which vectorises
+    for (std::size_t lane = 0; lane < kLanes; ++lane) {
+      kept |= std::bit_cast<std::uint32_t>(static_cast<float>(keep(i + lane)));
+    }
+    if (kept == 0) continue;
     for (std::size_t lane = 0; lane < kLanes; ++lane) add(lane, i + lane);
   }
   for (std::size_t lane = 0; i < n; ++i, ++lane) add(lane, i);
@@ -190,9 +193,9 @@ BinPlane FitUpperPlane(const float* x, const float* y, const float* z, std::size
   constexpr std::size_t kBlock = 8;  // blocks with no mark (the marks are 0 or 1) skipped
   std::size_t i = 0;
   for (; i + kBlock <= n; i += kBlock) {
-    float marked = 0.0F;
-    for (std::size_t k = 0; k < kBlock; ++k) marked += mark[i + k];
-    if (marked == 0.0F) continue;
+    std::uint32_t marked = 0;  // the marks' bits or-ed (+0 has none), which vectorises
+    for (std::size_t k = 0; k < kBlock; ++k) marked |= std::bit_cast<std::uint32_t>(mark[i + k]);
+    if (marked == 0) continue;
     for (std::size_t k = 0; k < kBlock; ++k) copy(i + k);
   }
   for (; i < n; ++i) copy(i);
