@@ -1,6 +1,7 @@
 #include "lidarclust/core/ground_regionwise_plane.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -45,6 +46,13 @@ Moments SelectedMoments(const float* x, const float* y, const float* z, std::siz
   };
   std::size_t i = 0;
   for (; i + kLanes <= n; i += kLanes) {
+    // A block of kLanes points none of which is kept adds only zeros (+0 or -0, and no sum is
+    // ever -0: it starts at +0, and x + (-x) is +0), which change no sum: skipped.
+    std::uint32_t kept = 0;  // the weights' bits or-ed (+0 has none), which vectorises
+    for (std::size_t lane = 0; lane < kLanes; ++lane) {
+      kept |= std::bit_cast<std::uint32_t>(static_cast<float>(keep(i + lane)));
+    }
+    if (kept == 0) continue;
     for (std::size_t lane = 0; lane < kLanes; ++lane) add(lane, i + lane);
   }
   for (std::size_t lane = 0; i < n; ++i, ++lane) add(lane, i);
@@ -157,26 +165,48 @@ BinPlane FitBinPlane(const float* x, const float* y, const float* z, std::size_t
 BinPlane FitUpperPlane(const float* x, const float* y, const float* z, std::size_t n,
                        const BinPlane& lower, float max_height, const BinFitSettings& settings,
                        FitScratch& scratch) {
-  // The candidates first, compacted: most points above the first plane are far above it.
-  scratch.x.resize(n);
-  scratch.y.resize(n);
-  scratch.z.resize(n);
-  std::size_t kept = 0;
+  // The candidates first, compacted: most points above the first plane are far above it. Their
+  // marks in one loop that vectorises (the plane's coefficients in locals), then a copy of the
+  // few marked points.
   const float min_height = settings.plane_distance_m;
   const float max_candidate = max_height + settings.plane_distance_m;
+  const float ax = lower.normal.x();
+  const float ay = lower.normal.y();
+  const float az = lower.normal.z();
+  const float ad = lower.offset;
+  std::vector<float>& mark = scratch.weights;
+  mark.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const float d = lower.Distance(x[i], y[i], z[i]);
-    scratch.x[kept] = x[i];
-    scratch.y[kept] = y[i];
-    scratch.z[kept] = z[i];
-    kept += d >= min_height && d < max_candidate ? 1 : 0;
+    // The same sums, in the same order, as BinPlane::Distance.
+    const float d = ax * x[i] + ay * y[i] + az * z[i] + ad;
+    mark[i] = d >= min_height && d < max_candidate ? 1.0F : 0.0F;
   }
+  scratch.x.clear();
+  scratch.y.clear();
+  scratch.z.clear();
+  const auto copy = [&](std::size_t i) {
+    if (mark[i] == 0.0F) return;
+    scratch.x.push_back(x[i]);
+    scratch.y.push_back(y[i]);
+    scratch.z.push_back(z[i]);
+  };
+  constexpr std::size_t kBlock = 8;  // blocks with no mark (the marks are 0 or 1) skipped
+  std::size_t i = 0;
+  for (; i + kBlock <= n; i += kBlock) {
+    std::uint32_t marked = 0;  // the marks' bits or-ed (+0 has none), which vectorises
+    for (std::size_t k = 0; k < kBlock; ++k) marked |= std::bit_cast<std::uint32_t>(mark[i + k]);
+    if (marked == 0) continue;
+    for (std::size_t k = 0; k < kBlock; ++k) copy(i + k);
+  }
+  for (; i < n; ++i) copy(i);
+  const std::size_t kept = scratch.x.size();
   if (kept < 3) return {};
   const float* cx = scratch.x.data();
   const float* cy = scratch.y.data();
   const float* cz = scratch.z.data();
+  const BinPlane local = lower;  // a copy no store can alias, so that the passes vectorise
   return FitLayer(
-      cx, cy, cz, kept, [&](std::size_t i) { return lower.Distance(cx[i], cy[i], cz[i]); },
+      cx, cy, cz, kept, [&](std::size_t i) { return local.Distance(cx[i], cy[i], cz[i]); },
       [](std::size_t) { return true; }, min_height, settings, 0.0, scratch);
 }
 
