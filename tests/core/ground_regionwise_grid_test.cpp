@@ -232,6 +232,34 @@ TEST(FitBinPlane, RecoversAKnownPlaneFarFromTheSensor) {
   EXPECT_NEAR(plane.Distance(61.0F, -19.0F, -1.7F + 0.05F * 61.0F + 0.02F * 19.0F), 0.0, 0.005);
 }
 
+// Points that no fit selects (5 m above the patch) add exact zeros to the plane's sums: inserted
+// in runs of 8 and 16 at multiples of 8 (so that every patch point keeps its place in the
+// 8-lane sums), they leave the plane bit for bit the same, whether their blocks are skipped or
+// summed, and a skipped block that held a selected point would show.
+TEST(FitBinPlane, UnselectedBlocksLeaveThePlaneBitForBitTheSame) {
+  const PlanePoints patch = TiltedPatch(2000);
+  PlanePoints padded;
+  for (std::size_t i = 0; i < patch.x.size(); ++i) {
+    if (i > 0 && i % 8 == 0 && i % 24 != 8) {  // (point 0 stays first: the moments' origin)
+      const int run = i % 48 == 0 ? 16 : 8;
+      for (int k = 0; k < run; ++k) padded.Add(patch.x[i], patch.y[i], patch.z[i] + 5.0F);
+    }
+    padded.Add(patch.x[i], patch.y[i], patch.z[i]);
+  }
+  ASSERT_GT(padded.x.size(), patch.x.size() * 3 / 2);
+  FitScratch scratch;
+  const BinPlane a =
+      FitBinPlane(patch.x.data(), patch.y.data(), patch.z.data(), patch.x.size(), {}, scratch);
+  const BinPlane b =
+      FitBinPlane(padded.x.data(), padded.y.data(), padded.z.data(), padded.x.size(), {}, scratch);
+  ASSERT_TRUE(a.valid);
+  EXPECT_EQ(a.normal, b.normal);
+  EXPECT_EQ(a.offset, b.offset);
+  EXPECT_EQ(a.mean, b.mean);
+  EXPECT_EQ(a.eigenvalues, b.eigenvalues);
+  EXPECT_EQ(a.fitted_points, b.fitted_points);
+}
+
 TEST(FitBinPlane, ReflectionsFarBelowDoNotTiltIt) {
   PlanePoints pts = TiltedPatch(2000);
   // A few points 2.5 m under the ground (mirror images from a wet road).
