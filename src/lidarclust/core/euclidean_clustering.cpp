@@ -42,16 +42,16 @@ inline float SquaredDistance(float ax, float ay, float az, float bx, float by, f
 }
 
 // Copies into `out` the points of cell c closer than reach_m to `box` (the others cannot be
-// linked to any point in it), with their range when `range_m` is given.
+// linked to any point in it), with their value of `per_point` when it is given.
 inline void GatherNear(const CellGrid& grid, std::uint32_t c, const CellBox& box, double reach_m,
-                       const float* range_m, LinkScratch& out) {
+                       const float* per_point, LinkScratch& out) {
   out.Clear();
   for (std::uint32_t j = grid.cell_begin[c]; j < grid.cell_begin[c + 1]; ++j) {
     if (box.SquaredDistance(grid.x[j], grid.y[j], grid.z[j]) >= reach_m * reach_m) continue;
     out.x.push_back(grid.x[j]);
     out.y.push_back(grid.y[j]);
     out.z.push_back(grid.z[j]);
-    if (range_m != nullptr) out.w.push_back(range_m[j]);
+    if (per_point != nullptr) out.w.push_back(per_point[j]);
   }
 }
 
@@ -98,22 +98,22 @@ struct FixedLinker {
   }
 };
 
-// The tolerance growing with the range of the nearer point of each pair.
+// The tolerance growing with the range of the nearer point of each pair. Each point's squared
+// tolerance is kept, t(r)^2 with t(r) = tolerance + growth * r in float: it is non-decreasing in
+// r (so is each rounding), so the pair's min(t(r_i)^2, t(r_j)^2) is exactly t(min(r_i, r_j))^2,
+// the squared tolerance of the nearer point.
 struct GrowingLinker {
   const CellGrid& grid;
-  float tolerance_m;
-  float growth_per_m;
-  std::vector<float> range_m;      // per sorted point
-  std::vector<double> cell_reach;  // per cell
+  std::vector<float> tolerance_sq;  // per sorted point, m^2
+  std::vector<double> cell_reach;   // per cell
 
   [[nodiscard]] bool Active(std::uint32_t /*cell*/) const { return true; }
   [[nodiscard]] double ReachM(std::uint32_t cell) const { return cell_reach[cell]; }
   [[nodiscard]] bool LinkedAdjacent(std::uint32_t a, std::uint32_t b) const {
     for (std::uint32_t i = grid.cell_begin[a]; i < grid.cell_begin[a + 1]; ++i) {
       for (std::uint32_t j = grid.cell_begin[b]; j < grid.cell_begin[b + 1]; ++j) {
-        const float t = tolerance_m + growth_per_m * std::min(range_m[i], range_m[j]);
         if (SquaredDistance(grid.x[i], grid.y[i], grid.z[i], grid.x[j], grid.y[j], grid.z[j]) <
-            t * t) {
+            std::min(tolerance_sq[i], tolerance_sq[j])) {
           return true;
         }
       }
@@ -122,7 +122,7 @@ struct GrowingLinker {
   }
   [[nodiscard]] bool Linked(std::uint32_t a, std::uint32_t b, const CellBox& box_a,
                             const CellBox& box_b, double reach, LinkScratch& near_a) const {
-    GatherNear(grid, b, box_a, reach, range_m.data(), near_a);
+    GatherNear(grid, b, box_a, reach, tolerance_sq.data(), near_a);
     const std::size_t m = near_a.x.size();
     for (std::uint32_t i = grid.cell_begin[a]; i < grid.cell_begin[a + 1] && m > 0; ++i) {
       const float x = grid.x[i];
@@ -130,24 +130,33 @@ struct GrowingLinker {
       const float z = grid.z[i];
       if (box_b.SquaredDistance(x, y, z) >= reach * reach) continue;
       for (std::size_t c = 0; c < m; ++c) {
-        const float t = tolerance_m + growth_per_m * std::min(range_m[i], near_a.w[c]);
-        if (SquaredDistance(x, y, z, near_a.x[c], near_a.y[c], near_a.z[c]) < t * t) return true;
+        if (SquaredDistance(x, y, z, near_a.x[c], near_a.y[c], near_a.z[c]) <
+            std::min(tolerance_sq[i], near_a.w[c])) {
+          return true;
+        }
       }
     }
     return false;
   }
 };
 
-GrowingLinker MakeGrowingLinker(const CellGrid& grid, const EuclideanParams& params) {
-  GrowingLinker linker{grid, params.tolerance_m, params.tolerance_growth_per_m, {}, {}};
-  linker.range_m.resize(grid.PointCount());
+// The linker of one band's grid; `range_of` holds the range of every point by cloud index (the
+// one computed for the band assignment: the same floats give the same norm).
+GrowingLinker MakeGrowingLinker(const CellGrid& grid, const EuclideanParams& params,
+                                const float* range_of) {
+  GrowingLinker linker{grid, {}, {}};
+  linker.tolerance_sq.resize(grid.PointCount());
   linker.cell_reach.resize(grid.CellCount());
+  const float t0 = params.tolerance_m;
+  const float growth = params.tolerance_growth_per_m;
   parallel::ParallelFor(0, grid.CellCount(), 1024, [&](std::size_t lo, std::size_t hi) {
     for (std::size_t c = lo; c < hi; ++c) {
       float max_range = 0.0F;
       for (std::uint32_t i = grid.cell_begin[c]; i < grid.cell_begin[c + 1]; ++i) {
-        linker.range_m[i] = Point3f(grid.x[i], grid.y[i], grid.z[i]).norm();
-        max_range = std::max(max_range, linker.range_m[i]);
+        const float range = range_of[grid.cloud_index[i]];
+        const float t = t0 + growth * range;
+        linker.tolerance_sq[i] = t * t;
+        max_range = std::max(max_range, range);
       }
       linker.cell_reach[c] =
           (params.tolerance_m + static_cast<double>(params.tolerance_growth_per_m) * max_range) *
@@ -176,7 +185,8 @@ constexpr double kBandRatio = 1.15;
 // with k), so it is joined band to band through its cell in the band before.
 Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
                        const EuclideanParams& params) {
-  std::vector<float> range_m(subset.size());
+  // The range of every subset point, by cloud index (written for those, read only for those).
+  const auto range_of = std::make_unique_for_overwrite<float[]>(cloud.size());
   float max_range = 0.0F;  // (the maximum in float, then widened: the widened floats' maximum)
   for (std::size_t k = 0; k < subset.size(); ++k) {
     const std::uint32_t i = subset[k];
@@ -185,8 +195,8 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
                                   " is out of range for a cloud of " +
                                   std::to_string(cloud.size()) + " points");
     }
-    range_m[k] = cloud.points[i].norm();  // NaN or inf for non-finite points: in no band
-    if (std::isfinite(range_m[k])) max_range = std::max(max_range, range_m[k]);
+    range_of[i] = cloud.points[i].norm();  // NaN or inf for non-finite points: in no band
+    if (std::isfinite(range_of[i])) max_range = std::max(max_range, range_of[i]);
   }
   const double max_range_m = max_range;
   const double t0 = params.tolerance_m;
@@ -229,15 +239,16 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
   };
   auto band_span = std::make_unique_for_overwrite<BandSpan[]>(cloud.size());
   for (std::size_t k = 0; k < subset.size(); ++k) {
-    if (!std::isfinite(range_m[k])) {
+    const float range = range_of[subset[k]];
+    if (!std::isfinite(range)) {
       band_span[subset[k]] = {1, 0};  // in no band
       continue;
     }
-    std::size_t b = first_band[static_cast<std::size_t>(double{range_m[k]} * inverse_step)];
-    while (b < grid_end.size() && double{range_m[k]} >= grid_end[b]) ++b;
+    std::size_t b = first_band[static_cast<std::size_t>(double{range} * inverse_step)];
+    while (b < grid_end.size() && double{range} >= grid_end[b]) ++b;
     const Point3f& p = cloud.points[subset[k]];
     const std::size_t first = b;
-    for (; b < bands.size() && range_m[k] >= bands[b].low; ++b) {
+    for (; b < bands.size() && range >= bands[b].low; ++b) {
       Band& band = bands[b];
       band.points.push_back(subset[k]);
       for (int a = 0; a < 3; ++a) {
@@ -247,7 +258,6 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
     }
     band_span[subset[k]] = {static_cast<std::uint16_t>(first), static_cast<std::uint16_t>(b - 1)};
   }
-  range_m = {};
   // The band points are finite (a finite range), in range (checked above) and, from a strictly
   // increasing subset, never repeated: their grids need no checking pass. Other subsets take
   // the checked build, which reports a repeated index.
@@ -267,7 +277,7 @@ Labels GrowingClusters(const PointCloud& cloud, const Indices& subset,
     band.points = {};
     detail::CellGrid& grid = grids.back();
     ConcurrentUnionFind cells(grid.CellCount());
-    detail::LinkNeighbourCells(grid, MakeGrowingLinker(grid, params), cells);
+    detail::LinkNeighbourCells(grid, MakeGrowingLinker(grid, params, range_of.get()), cells);
     first_cell.push_back(static_cast<std::uint32_t>(band_root.size()));
     for (std::uint32_t c = 0; c < grid.CellCount(); ++c) {
       band_root.push_back(first_cell.back() + cells.Find(c));
