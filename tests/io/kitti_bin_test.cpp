@@ -62,10 +62,10 @@ TEST(KittiBin, NonFinitePointsAreDroppedAndCounted) {
   std::filesystem::remove(path);
 }
 
-// The file is streamed in pieces of 4,096 records: points on both sides of the piece edges,
-// non-finite ones in several pieces and the last, short piece, against a record-by-record
-// decoding of the file's bytes; the in-memory parser gives the same cloud.
-TEST(KittiBin, StreamedPiecesMatchARecordByRecordDecoding) {
+// A scan of some 12,000 records with non-finite coordinates scattered through it (one at the
+// very end) and non-finite reflectances, against a record-by-record decoding of the file's
+// bytes; the in-memory parser gives the same cloud.
+TEST(KittiBin, MatchesARecordByRecordDecoding) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   constexpr std::size_t kPoints = 3 * 4096 + 17;

@@ -34,7 +34,11 @@ struct ClusterPoints {
 // groups.offset.size() - 1.
 ClusterPoints GroupCheckedClusters(const PointCloud& cloud, const Labels& labels,
                                    std::string_view caller) {
-  const auto fail = [&] { (void)detail::CheckLabels(cloud, labels, caller); };  // throws
+  // CheckLabels throws for every label this function rejects, naming it.
+  const auto fail = [&] {
+    (void)detail::CheckLabels(cloud, labels, caller);
+    throw std::logic_error(std::string(caller) + ": labels rejected but not by CheckLabels");
+  };
   if (labels.size() != cloud.size()) fail();
   ClusterPoints groups;
   std::vector<std::size_t>& offset = groups.offset;  // the count of id at offset[id + 1]

@@ -77,17 +77,6 @@ FileBytes ReadWholeFileBytes(const std::filesystem::path& path) {
   return bytes;
 }
 
-SequentialFileReader::SequentialFileReader(const std::filesystem::path& path)
-    : path_(path), in_(std::make_unique<std::ifstream>()) {
-  size_ = static_cast<std::size_t>(OpenForWholeRead(*in_, path_));
-}
-
-SequentialFileReader::~SequentialFileReader() = default;
-
-void SequentialFileReader::Read(char* dst, std::size_t n) {
-  ReadExactly(*in_, dst, static_cast<std::streamoff>(n), path_);
-}
-
 std::string ReadFilePrefix(const std::filesystem::path& path, std::size_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");

@@ -4,7 +4,6 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
-#include <iosfwd>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -38,29 +37,6 @@ struct FileBytes {
 /// Reads a whole file as ReadWholeFile does, into storage written only by the read (zero-filling
 /// a string first was a fifth of the instructions of loading a KITTI scan).
 [[nodiscard]] FileBytes ReadWholeFileBytes(const std::filesystem::path& path);
-
-/// A file read from start to end in pieces the caller sizes (a scan streamed through a small
-/// buffer, not copied whole first: on a first touch every page of a file-sized buffer costs a
-/// fault). Errors name the path.
-class SequentialFileReader {
- public:
-  /// Opens `path`; throws std::runtime_error naming it when it cannot be opened or sized.
-  explicit SequentialFileReader(const std::filesystem::path& path);
-  SequentialFileReader(const SequentialFileReader&) = delete;
-  SequentialFileReader& operator=(const SequentialFileReader&) = delete;
-  ~SequentialFileReader();
-
-  /// The file's size in bytes when it was opened.
-  [[nodiscard]] std::size_t Size() const { return size_; }
-  /// Reads the next `n` bytes into `dst`; throws std::runtime_error naming the path when fewer
-  /// could be read (the file shrank or a read failed).
-  void Read(char* dst, std::size_t n);
-
- private:
-  std::filesystem::path path_;
-  std::unique_ptr<std::ifstream> in_;
-  std::size_t size_ = 0;
-};
 
 /// Reads the first `max_bytes` bytes of a file (fewer if it is shorter), to tell its format;
 /// throws std::runtime_error naming the path if unreadable.

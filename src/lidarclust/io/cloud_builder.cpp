@@ -33,8 +33,8 @@ void GatherFloats(const char* src, const FieldRef& f, std::size_t n, float* dst,
   for (std::size_t i = 0; i < n; ++i) dst[i * dst_stride] = LoadAsFloat(src + i * f.stride, f.type);
 }
 
-}  // namespace
-
+// Keeps the points with finite x, y and z (in order, with their channels) and records their
+// file indices; the common case of no such point costs one pass over the coordinates.
 void DropNonFinite(LoadedCloud* c) {
   auto& points = c->cloud.points;
   const std::size_t n = points.size();
@@ -61,6 +61,8 @@ void DropNonFinite(LoadedCloud* c) {
   if (!c->labels.empty()) c->labels.resize(kept);
   if (!c->colors.empty()) c->colors.resize(kept);
 }
+
+}  // namespace
 
 LoadedCloud DecodeBinaryPoints(std::string_view data, std::size_t n, const BinaryLayout& layout,
                                std::size_t width, std::size_t height) {

@@ -77,11 +77,6 @@ struct BinaryLayout {
   std::optional<FieldRef> red{}, green{}, blue{};
 };
 
-/// Keeps the points with finite x, y and z (in order, with their channels), counts the dropped
-/// ones and records the kept ones' file indices; the common case of no such point costs one pass
-/// over the coordinates.
-void DropNonFinite(LoadedCloud* c);
-
 /// Decodes `n` points laid out as `layout` in `data`. The caller has checked that every field
 /// of every point lies inside `data`.
 [[nodiscard]] LoadedCloud DecodeBinaryPoints(std::string_view data, std::size_t n,

@@ -12,7 +12,9 @@ std::uint64_t PipelineBytesPerPoint(const PipelineConfig& config) {
   switch (config.cluster) {
     case ClusterMethod::kEuclidean:
       // measured 65 with the default preset (2026-12-15 evening: the growing tolerance's band
-      // grids until labelling, the remnant and fragment stages, the boxes' point groups)
+      // grids until labelling, the remnant and fragment stages, the boxes' point groups), about
+      // 71 since it keeps every point's range for the band linkers (9.8 M points: peak
+      // 892 -> 947 MB, the estimate 1,238 MB)
       bytes = 96;
       break;
     case ClusterMethod::kDbscan:  // measured 51
