@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include <emmintrin.h>
 
 namespace lidarclust {
 namespace {
@@ -73,22 +76,42 @@ void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
   // (a point strictly left of every edge of a closed polygon of cluster points winds inside it,
   // hence strictly inside the hull, whichever points are its corners), so the rounding of the
   // sums can pick a nearly extreme point but never makes the filter drop a vertex.
-  std::array<std::size_t, 8> extreme{};  // the index of each corner's point
-  std::array<float, 8> best;
-  best.fill(-std::numeric_limits<float>::infinity());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const float x = points[i].x();
-    const float y = points[i].y();
-    const float sum = x + y;
-    const float diff = x - y;
-    const std::array<float, 8> value{-x, -sum, -y, diff, x, sum, y, -diff};
-    for (std::size_t k = 0; k < 8; ++k) {
-      if (value[k] > best[k]) {
-        best[k] = value[k];
-        extreme[k] = i;
-      }
-    }
+  // One SSE2 vector per point, (x, y, x + y, x - y) (x + 0 is x, x + -y is x - y), and its
+  // running maximum and minimum with the index of the first point reaching each (strict
+  // compares). The points are finite (the caller's check), so no NaN reaches a compare.
+  const __m128 negate_lane_3 = _mm_castsi128_ps(_mm_set_epi32(INT32_MIN, 0, 0, 0));
+  __m128 high = _mm_set1_ps(-std::numeric_limits<float>::infinity());
+  __m128 low = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  __m128i high_index = _mm_setzero_si128();
+  __m128i low_index = _mm_setzero_si128();
+  __m128i index = _mm_setzero_si128();
+  const __m128i one = _mm_set1_epi32(1);
+  const auto select = [](__m128 mask, __m128 a, __m128 b) {
+    return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+  };
+  for (const Point3f& p : points) {
+    // (x, y, 0, 0) from the point's first 8 bytes (a Point3f is three packed floats).
+    const __m128 xy = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p.data())));
+    const __m128 value =
+        _mm_add_ps(_mm_shuffle_ps(xy, xy, _MM_SHUFFLE(0, 0, 1, 0)),
+                   _mm_xor_ps(_mm_shuffle_ps(xy, xy, _MM_SHUFFLE(1, 1, 2, 2)), negate_lane_3));
+    const __m128 above = _mm_cmpgt_ps(value, high);
+    const __m128 below = _mm_cmplt_ps(value, low);
+    high = select(above, value, high);
+    low = select(below, value, low);
+    high_index =
+        _mm_castps_si128(select(above, _mm_castsi128_ps(index), _mm_castsi128_ps(high_index)));
+    low_index =
+        _mm_castps_si128(select(below, _mm_castsi128_ps(index), _mm_castsi128_ps(low_index)));
+    index = _mm_add_epi32(index, one);
   }
+  alignas(16) std::array<std::uint32_t, 4> high_at{};
+  alignas(16) std::array<std::uint32_t, 4> low_at{};
+  _mm_store_si128(reinterpret_cast<__m128i*>(high_at.data()), high_index);
+  _mm_store_si128(reinterpret_cast<__m128i*>(low_at.data()), low_index);
+  // Lanes 0 x, 1 y, 2 x + y, 3 x - y, in the octagon's order.
+  const std::array<std::size_t, 8> extreme{low_at[0],  low_at[2],  low_at[1],  high_at[3],
+                                           high_at[0], high_at[2], high_at[1], low_at[3]};
   std::array<Vec2, 8> corner;
   for (std::size_t k = 0; k < 8; ++k) corner[k] = Centered(points[extreme[k]], mean);
   // The octagon's corners without repeats (several directions often share one point): a
@@ -123,8 +146,35 @@ void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
     }
     return true;
   };
-  for (const Point3f& q : points) {
-    if (!strictly_inside(Centered(q, mean))) keys.push_back(PackKey(q));
+  // The same test for two points at once in SSE2 doubles (the same products, sum and compare
+  // as strictly_inside, so the same answers), every edge tested (no branch per edge).
+  __m128d normal_x[8];  // (C arrays: std::array drops the vector type's attributes)
+  __m128d normal_y[8];
+  __m128d edge_offset[8];
+  for (std::size_t k = 0; k < m; ++k) {
+    normal_x[k] = _mm_set1_pd(normal[k].x());
+    normal_y[k] = _mm_set1_pd(normal[k].y());
+    edge_offset[k] = _mm_set1_pd(offset[k]);
+  }
+  const __m128d mean_x = _mm_set1_pd(mean.x());
+  const __m128d mean_y = _mm_set1_pd(mean.y());
+  std::size_t i = 0;
+  for (; i + 2 <= points.size(); i += 2) {
+    const Point3f& p0 = points[i];
+    const Point3f& p1 = points[i + 1];
+    const __m128d x = _mm_sub_pd(_mm_set_pd(p1.x(), p0.x()), mean_x);
+    const __m128d y = _mm_sub_pd(_mm_set_pd(p1.y(), p0.y()), mean_y);
+    __m128d outside = _mm_setzero_pd();
+    for (std::size_t k = 0; k < m; ++k) {
+      const __m128d along = _mm_add_pd(_mm_mul_pd(normal_x[k], x), _mm_mul_pd(normal_y[k], y));
+      outside = _mm_or_pd(outside, _mm_cmple_pd(along, edge_offset[k]));
+    }
+    const int kept = _mm_movemask_pd(outside);
+    if ((kept & 1) != 0) keys.push_back(PackKey(p0));
+    if ((kept & 2) != 0) keys.push_back(PackKey(p1));
+  }
+  if (i < points.size() && !strictly_inside(Centered(points[i], mean))) {
+    keys.push_back(PackKey(points[i]));
   }
 }
 
