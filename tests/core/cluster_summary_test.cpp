@@ -106,7 +106,8 @@ TEST(SummarizeClusters, MatchesBruteForceOnARealScan) {
       hi = hi.cwiseMax(p);
     }
     const Eigen::Vector3d centroid = sum / static_cast<double>(points.size());
-    ASSERT_LE((info.centroid_m.cast<double>() - centroid).norm(), 1e-5 * (1 + centroid.norm()));
+    // Summed in double in point order: the same floats, not only close ones.
+    ASSERT_EQ(info.centroid_m, centroid.cast<float>());
     ASSERT_NEAR(info.distance_m, centroid.norm(), 1e-5 * (1 + centroid.norm()));
     ASSERT_EQ(info.aabb.min_m, lo);
     ASSERT_EQ(info.aabb.max_m, hi);
@@ -157,6 +158,15 @@ TEST(SummarizeClusters, KnownBoxAndEdgeCases) {
   EXPECT_THROW((void)SummarizeClusters(cloud, {0, 0, 0, 0}), std::invalid_argument);
   cloud.points[0].x() = std::numeric_limits<float>::infinity();
   EXPECT_THROW((void)SummarizeClusters(cloud, labels), std::invalid_argument);
+  // Equal bounds keep the first point's value, as std::min and std::max do: a -0 stays -0.
+  PointCloud zeros;
+  zeros.points = {{-0.0F, 0.0F, 1.0F}, {0.0F, -0.0F, 1.0F}};
+  const std::vector<ClusterInfo> signed_zeros = SummarizeClusters(zeros, {0, 0});
+  ASSERT_EQ(signed_zeros.size(), 1U);
+  EXPECT_TRUE(std::signbit(signed_zeros[0].aabb.min_m.x()));
+  EXPECT_TRUE(std::signbit(signed_zeros[0].aabb.max_m.x()));
+  EXPECT_FALSE(std::signbit(signed_zeros[0].aabb.min_m.y()));
+  EXPECT_FALSE(std::signbit(signed_zeros[0].aabb.max_m.y()));
 }
 
 void ExpectSameInfo(const ClusterInfo& a, const ClusterInfo& b) {

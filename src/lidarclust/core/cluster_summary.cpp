@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include <emmintrin.h>
+
 #include "lidarclust/core/input_checks.hpp"
 #include "lidarclust/core/parallel.hpp"
 
@@ -75,15 +77,35 @@ struct Moments {
 };
 
 Moments MomentsOf(std::span<const Point3f> points) {
-  Moments m;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  m.aabb.min_m = points.front();
-  m.aabb.max_m = points.front();
+  // In SSE2: x and y summed in one double vector and z in another, each component's sum the
+  // same sequence of additions as a scalar loop; the bounds as (x, y, z, z) vectors, with
+  // _mm_min_ps(p, low) keeping low on a tie as std::min(low, p) does (and likewise for the
+  // maximum), so that a -0 and a +0 give the same bound as the scalar code.
+  const auto load = [](const Point3f& p) {
+    const __m128 xy = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p.data())));
+    return _mm_movelh_ps(xy, _mm_set1_ps(p.z()));
+  };
+  __m128d sum_xy = _mm_setzero_pd();
+  __m128d sum_z = _mm_setzero_pd();
+  __m128 low = load(points.front());
+  __m128 high = low;
   for (const Point3f& p : points) {
-    sum += p.cast<double>();
-    m.aabb.min_m = m.aabb.min_m.cwiseMin(p);
-    m.aabb.max_m = m.aabb.max_m.cwiseMax(p);
+    const __m128 v = load(p);
+    sum_xy = _mm_add_pd(sum_xy, _mm_cvtps_pd(v));
+    sum_z = _mm_add_sd(sum_z, _mm_cvtps_pd(_mm_movehl_ps(v, v)));
+    low = _mm_min_ps(v, low);
+    high = _mm_max_ps(v, high);
   }
+  alignas(16) float low_at[4];
+  alignas(16) float high_at[4];
+  alignas(16) double sum_at[2];
+  _mm_store_ps(low_at, low);
+  _mm_store_ps(high_at, high);
+  _mm_store_pd(sum_at, sum_xy);
+  Moments m;
+  m.aabb.min_m = Point3f(low_at[0], low_at[1], low_at[2]);
+  m.aabb.max_m = Point3f(high_at[0], high_at[1], high_at[2]);
+  const Eigen::Vector3d sum(sum_at[0], sum_at[1], _mm_cvtsd_f64(sum_z));
   m.centroid = sum / static_cast<double>(points.size());
   return m;
 }
