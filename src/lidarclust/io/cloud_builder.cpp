@@ -33,12 +33,49 @@ void GatherFloats(const char* src, const FieldRef& f, std::size_t n, float* dst,
   for (std::size_t i = 0; i < n; ++i) dst[i * dst_stride] = LoadAsFloat(src + i * f.stride, f.type);
 }
 
+// Whether x, y and z are float32 at consecutive offsets of one stride (KITTI .bin, most PCD and
+// PLY files), so that each record's coordinates are one 12-byte copy.
+bool PackedXyz(const BinaryLayout& layout) {
+  return layout.x.type == ScalarType::kFloat32 && layout.y.type == ScalarType::kFloat32 &&
+         layout.z.type == ScalarType::kFloat32 && layout.y.stride == layout.x.stride &&
+         layout.z.stride == layout.x.stride && layout.y.offset == layout.x.offset + 4 &&
+         layout.z.offset == layout.x.offset + 8;
+}
+
+// The coordinates of packed records, and the float32 intensity of the same records when
+// `intensity` is given (a non-finite one read as 0), in one pass; returns whether every
+// coordinate is finite (x - x is exactly 0 for a finite x and NaN otherwise; a NaN stays in the
+// sum).
+bool GatherPackedXyz(const char* base, const BinaryLayout& layout, std::size_t n, float* xyz,
+                     const FieldRef* intensity, float* intensity_out) {
+  const char* src = base + layout.x.offset;
+  const std::size_t stride = layout.x.stride;
+  float non_finite = 0.0F;
+  if (intensity == nullptr) {
+    for (std::size_t i = 0; i < n; ++i, src += stride, xyz += 3) {
+      std::memcpy(xyz, src, 12);
+      non_finite += (xyz[0] - xyz[0]) + (xyz[1] - xyz[1]) + (xyz[2] - xyz[2]);
+    }
+    return non_finite == 0.0F;
+  }
+  const char* value = base + intensity->offset;
+  for (std::size_t i = 0; i < n; ++i, src += stride, xyz += 3, value += stride) {
+    std::memcpy(xyz, src, 12);
+    non_finite += (xyz[0] - xyz[0]) + (xyz[1] - xyz[1]) + (xyz[2] - xyz[2]);
+    float v = 0.0F;
+    std::memcpy(&v, value, 4);
+    intensity_out[i] = v - v == 0.0F ? v : 0.0F;
+  }
+  return non_finite == 0.0F;
+}
+
 // Keeps the points with finite x, y and z (in order, with their channels) and records their
-// file indices; the common case of no such point costs one pass over the coordinates.
-void DropNonFinite(LoadedCloud* c) {
+// file indices; the common case of no such point costs one pass over the coordinates, or none
+// when the caller already knows (`all_finite`).
+void DropNonFinite(LoadedCloud* c, bool all_finite) {
   auto& points = c->cloud.points;
   const std::size_t n = points.size();
-  std::size_t first_bad = 0;
+  std::size_t first_bad = all_finite ? n : 0;
   while (first_bad < n && points[first_bad].allFinite()) ++first_bad;
   c->file_index.resize(n);
   std::iota(c->file_index.begin(), c->file_index.end(), 0U);
@@ -76,10 +113,22 @@ LoadedCloud DecodeBinaryPoints(std::string_view data, std::size_t n, const Binar
   out.cloud.points.resize(n);
   float* xyz = out.cloud.points.empty() ? nullptr : out.cloud.points.front().data();
   static_assert(sizeof(Point3f) == 3 * sizeof(float), "points are packed x, y, z floats");
-  GatherFloats(base, layout.x, n, xyz, 3);
-  GatherFloats(base, layout.y, n, xyz + 1, 3);
-  GatherFloats(base, layout.z, n, xyz + 2, 3);
-  if (layout.intensity) {
+  bool all_finite = false;
+  if (PackedXyz(layout)) {
+    // The intensity in the same pass when it is a float32 of the same records.
+    const bool packed_intensity = layout.intensity &&
+                                  layout.intensity->type == ScalarType::kFloat32 &&
+                                  layout.intensity->stride == layout.x.stride;
+    if (packed_intensity) out.cloud.intensity.resize(n);
+    all_finite =
+        GatherPackedXyz(base, layout, n, xyz, packed_intensity ? &*layout.intensity : nullptr,
+                        out.cloud.intensity.data());
+  } else {
+    GatherFloats(base, layout.x, n, xyz, 3);
+    GatherFloats(base, layout.y, n, xyz + 1, 3);
+    GatherFloats(base, layout.z, n, xyz + 2, 3);
+  }
+  if (layout.intensity && out.cloud.intensity.empty()) {
     out.cloud.intensity.resize(n);
     GatherFloats(base, *layout.intensity, n, out.cloud.intensity.data(), 1);
     for (float& v : out.cloud.intensity) v = std::isfinite(v) ? v : 0.0F;
@@ -104,7 +153,7 @@ LoadedCloud DecodeBinaryPoints(std::string_view data, std::size_t n, const Binar
       }
     }
   }
-  DropNonFinite(&out);
+  DropNonFinite(&out, all_finite);
   return out;
 }
 
