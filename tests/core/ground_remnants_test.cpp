@@ -112,6 +112,37 @@ TEST(GroundRemnants, MatchesBruteForceOnRandomLabelledClouds) {
   }
 }
 
+TEST(GroundRemnants, MatchesBruteForceOnSquareEdgesAndOnAWideMap) {
+  // Ground points on the height map's square edges (1 m squares from the smallest ground x and
+  // y) with clustered points just across them; once in one patch (the map is small: squares in
+  // float) and once in two patches 6 km apart (over 4096 squares along x: squares in double).
+  for (const float gap_m : {0.0F, 6000.0F}) {
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<int> cell(0, 11);
+    std::uniform_real_distribution<float> offset(-0.29F, 0.29F);
+    std::uniform_real_distribution<float> height(-0.2F, 0.4F);
+    PointCloud cloud;
+    Labels labels;
+    for (int k = 0; k < 1200; ++k) {
+      const float patch = k % 2 == 0 ? 0.0F : gap_m;
+      const auto x = static_cast<float>(cell(rng));
+      const auto y = static_cast<float>(cell(rng));
+      if (k % 3 == 0) {
+        cloud.points.emplace_back(patch + x, y, 0.0F);  // on a square's corner
+        labels.push_back(kGround);
+      } else {
+        cloud.points.emplace_back(patch + x + offset(rng), y + offset(rng), height(rng));
+        labels.push_back(k % 5);
+      }
+    }
+    const GroundRemnantParams params{.radius_m = 0.3F,
+                                     .raised_radius_m = 0.45F,
+                                     .raised_height_m = 0.1F,
+                                     .raised_min_range_m = 2.0F};
+    ExpectOracleResult(cloud, labels, params, static_cast<std::uint32_t>(gap_m), 50);
+  }
+}
+
 TEST(GroundRemnants, MatchesBruteForceInScanOrderWithTies) {
   // Points in scan order (rings 0.25 m apart across the raised radius's minimum range, points
   // about 5 cm apart along a ring), so that runs of ground points share a cell and the search

@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include <emmintrin.h>
+
 #include "lidarclust/core/cell_nearest.hpp"
 #include "lidarclust/core/column_bits.hpp"
 #include "lidarclust/core/voxel_hash.hpp"
@@ -184,14 +186,71 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   detail::PointBounds bounds;
   bounds.min.fill(std::numeric_limits<float>::infinity());
   bounds.max.fill(-std::numeric_limits<float>::infinity());
-  for (std::size_t c = 0; c < clustered_count; ++c) {
-    const Point3f& q = cloud.points[clustered_buffer[c]];
-    if (!low_enough(q)) continue;
-    clustered.push_back(clustered_buffer[c]);
+  const auto keep = [&](std::uint32_t i) {
+    const Point3f& q = cloud.points[i];
+    clustered.push_back(i);
     for (int a = 0; a < 3; ++a) {
       bounds.min[a] = std::min(bounds.min[a], q[a]);
       bounds.max[a] = std::max(bounds.max[a], q[a]);
     }
+  };
+  std::size_t c = 0;
+  // Four points at a time in SSE2 floats where the bordered map is at most 4096 squares along
+  // each axis. The float t = (v - low) * (1 / side) is then within 7.4e-4 squares of the exact
+  // one (three roundings of relative error 2^-24, |t| <= 4096 where the range test passes),
+  // and a ground point within the search radius of a clustered point is less than
+  // 1 / 1.01 = 0.9901 squares from it along each axis (side >= 1.01 x radius): the float square
+  // is still within one of the ground point's square (found in double), which is all the
+  // height test and the marks below need. (Either path may keep a few more points near a
+  // square's edge; a kept point only enters the search, whose answer is the nearest.)
+  if (mapped && rows <= 4096 && stride <= 4096) {
+    const __m128 low_x = _mm_set1_ps(low_f[0]);
+    const __m128 low_y = _mm_set1_ps(low_f[1]);
+    const __m128 inverse = _mm_set1_ps(static_cast<float>(inverse_map_side));
+    const __m128 one = _mm_set1_ps(1.0F);
+    const __m128 minus_one = _mm_set1_ps(-1.0F);
+    const __m128 end_x = _mm_set1_ps(static_cast<float>(mx + 1));
+    const __m128 end_y = _mm_set1_ps(static_cast<float>(my + 1));
+    const __m128 stride_f = _mm_set1_ps(static_cast<float>(stride));
+    // floor(t) for t >= -1: the truncation, less one where t < 0 (t in [-1, 0)).
+    const auto floor_of = [&](__m128 t) {
+      const __m128 truncated = _mm_cvtepi32_ps(_mm_cvttps_epi32(t));
+      return _mm_sub_ps(truncated, _mm_and_ps(_mm_cmplt_ps(t, truncated), one));
+    };
+    const float limit = search_radius + kHeightSlackM;
+    alignas(16) std::int32_t square[4];
+    for (; c + 4 <= clustered_count; c += 4) {
+      const Point3f& q0 = cloud.points[clustered_buffer[c]];
+      const Point3f& q1 = cloud.points[clustered_buffer[c + 1]];
+      const Point3f& q2 = cloud.points[clustered_buffer[c + 2]];
+      const Point3f& q3 = cloud.points[clustered_buffer[c + 3]];
+      const __m128 tx =
+          _mm_mul_ps(_mm_sub_ps(_mm_set_ps(q3.x(), q2.x(), q1.x(), q0.x()), low_x), inverse);
+      const __m128 ty =
+          _mm_mul_ps(_mm_sub_ps(_mm_set_ps(q3.y(), q2.y(), q1.y(), q0.y()), low_y), inverse);
+      // Within one square of the map's (-1 .. squares) along both axes.
+      const __m128 near =
+          _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(tx, minus_one), _mm_cmplt_ps(tx, end_x)),
+                     _mm_and_ps(_mm_cmpge_ps(ty, minus_one), _mm_cmplt_ps(ty, end_y)));
+      // map_index: (sx + 1) * stride + sy + 1, exact in float (below 2^24).
+      const __m128i index = _mm_cvttps_epi32(_mm_add_ps(
+          _mm_mul_ps(_mm_add_ps(floor_of(tx), one), stride_f), _mm_add_ps(floor_of(ty), one)));
+      _mm_store_si128(reinterpret_cast<__m128i*>(square),
+                      _mm_or_si128(_mm_and_si128(_mm_castps_si128(near), index),
+                                   _mm_andnot_si128(_mm_castps_si128(near), _mm_set1_epi32(-1))));
+      const Point3f* lane[4] = {&q0, &q1, &q2, &q3};
+      for (int l = 0; l < 4; ++l) {
+        if (square[l] < 0) continue;
+        const auto s = static_cast<std::size_t>(square[l]);
+        // The slack covers the float rounding of the distance test below.
+        if (!(lane[l]->z() < top3[s] + limit)) continue;
+        has_clustered[s] = 1;
+        keep(clustered_buffer[c + static_cast<std::size_t>(l)]);
+      }
+    }
+  }
+  for (; c < clustered_count; ++c) {
+    if (low_enough(cloud.points[clustered_buffer[c]])) keep(clustered_buffer[c]);
   }
   if (clustered.empty()) return;
   // Cells of side radius (or half the raised radius, when that is larger): every clustered point
