@@ -70,6 +70,14 @@ TEST(RelabelStable, EmptyAndBadInputs) {
   EXPECT_EQ(RelabelStable(cloud, {1, 1}), (Labels{0, 0}));
   EXPECT_THROW((void)RelabelStable(cloud, {0}), std::invalid_argument);
   EXPECT_THROW((void)RelabelStable(cloud, {0, 5}), std::invalid_argument);
+  // A non-finite point in a cluster, also +inf and -inf in one (their sum is NaN, not inf).
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  cloud.points[1].y() = kInf;
+  EXPECT_THROW((void)RelabelStable(cloud, {1, 1}), std::invalid_argument);
+  EXPECT_EQ(RelabelStable(cloud, {1, kUnassigned}), (Labels{0, kUnassigned}));
+  cloud.points[0].y() = -kInf;
+  EXPECT_THROW((void)RelabelStable(cloud, {1, 1}), std::invalid_argument);
+  EXPECT_THROW((void)SummarizeClusters(cloud, {0, 0}), std::invalid_argument);
 }
 
 // Clusters of a real scan: the points of each occupied 3 m voxel, numbered stably.

@@ -29,19 +29,21 @@ struct ClusterPoints {
   }
 };
 
-// Checks the labels as detail::CheckLabels does (which names the first bad one) and groups the
-// points by label, the checks folded into the grouping's two passes (one pass less): ids below
-// the cloud size in the counting pass, finite points in the copying pass (x - x is exactly 0 for
-// a finite x and NaN otherwise, and a NaN stays in the sum). The number of ids is
-// groups.offset.size() - 1.
+// Throws the error detail::CheckLabels gives for these labels, which it rejects (it names the
+// first bad one).
+[[noreturn]] void RejectLabels(const PointCloud& cloud, const Labels& labels,
+                               std::string_view caller) {
+  (void)detail::CheckLabels(cloud, labels, caller);
+  throw std::logic_error(std::string(caller) + ": labels rejected but not by CheckLabels");
+}
+
+// Groups the points by label, checking as detail::CheckLabels does that the ids are below the
+// cloud size (in the counting pass). That the clustered points are finite is checked on their
+// moments (MomentsOf's sums: CheckFinite), which every caller computes anyway. The number of
+// ids is groups.offset.size() - 1.
 ClusterPoints GroupCheckedClusters(const PointCloud& cloud, const Labels& labels,
                                    std::string_view caller) {
-  // CheckLabels throws for every label this function rejects, naming it.
-  const auto fail = [&] {
-    (void)detail::CheckLabels(cloud, labels, caller);
-    throw std::logic_error(std::string(caller) + ": labels rejected but not by CheckLabels");
-  };
-  if (labels.size() != cloud.size()) fail();
+  if (labels.size() != cloud.size()) RejectLabels(cloud, labels, caller);
   ClusterPoints groups;
   std::vector<std::size_t>& offset = groups.offset;  // the count of id at offset[id + 1]
   offset.assign(1, 0);
@@ -49,7 +51,7 @@ ClusterPoints GroupCheckedClusters(const PointCloud& cloud, const Labels& labels
     if (label < 0) continue;
     const auto id = static_cast<std::size_t>(label);
     if (id + 1 >= offset.size()) {  // a new largest id
-      if (id >= cloud.size()) fail();
+      if (id >= cloud.size()) RejectLabels(cloud, labels, caller);
       offset.resize(id + 2, 0);
     }
     ++offset[id + 1];
@@ -58,14 +60,10 @@ ClusterPoints GroupCheckedClusters(const PointCloud& cloud, const Labels& labels
   std::partial_sum(offset.begin(), offset.end(), offset.begin());
   groups.points.resize(offset[num_ids]);
   std::vector<std::size_t> cursor(offset.begin(), offset.end() - 1);
-  float non_finite = 0.0F;
   for (std::size_t i = 0; i < labels.size(); ++i) {
     if (labels[i] < 0) continue;
-    const Point3f& p = cloud.points[i];
-    non_finite += (p.x() - p.x()) + (p.y() - p.y()) + (p.z() - p.z());
-    groups.points[cursor[static_cast<std::size_t>(labels[i])]++] = p;
+    groups.points[cursor[static_cast<std::size_t>(labels[i])]++] = cloud.points[i];
   }
-  if (!(non_finite == 0.0F)) fail();
   return groups;
 }
 
@@ -110,13 +108,23 @@ Moments MomentsOf(std::span<const Point3f> points) {
   return m;
 }
 
+// Rejects the labels when a cluster's moments are not finite: the sums of finite floats in
+// double cannot overflow (at most 2^32 terms of at most 3.5e38), so a sum is finite exactly
+// when every point summed is.
+void CheckFinite(const Moments& m, const PointCloud& cloud, const Labels& labels,
+                 std::string_view caller) {
+  if (!m.centroid.allFinite()) RejectLabels(cloud, labels, caller);
+}
+
 // The stable order of the clusters: the old id of each new id, and the moments of each old id.
 struct Ranking {
   std::vector<std::size_t> old_id;
   std::vector<Moments> moments;
 };
 
-Ranking Rank(const ClusterPoints& groups, std::size_t num_ids) {
+// (The labels and cloud only for CheckFinite's error, before any non-finite centroid is sorted.)
+Ranking Rank(const ClusterPoints& groups, std::size_t num_ids, const PointCloud& cloud,
+             const Labels& labels, std::string_view caller) {
   struct Order {
     std::size_t count;
     Eigen::Vector3d centroid;
@@ -128,6 +136,7 @@ Ranking Rank(const ClusterPoints& groups, std::size_t num_ids) {
   for (std::size_t id = 0; id < num_ids; ++id) {
     if (groups.Count(id) == 0) continue;
     ranking.moments[id] = MomentsOf(groups.Of(id));
+    CheckFinite(ranking.moments[id], cloud, labels, caller);
     order.push_back({groups.Count(id), ranking.moments[id].centroid, id});
   }
   std::sort(order.begin(), order.end(), [](const Order& a, const Order& b) {
@@ -173,7 +182,7 @@ ClusterInfo Summarize(std::span<const Point3f> points, std::size_t id, const Mom
 Labels RelabelStable(const PointCloud& cloud, const Labels& labels) {
   const ClusterPoints groups = GroupCheckedClusters(cloud, labels, "RelabelStable");
   const std::size_t num_ids = groups.offset.size() - 1;
-  return Renumber(labels, Rank(groups, num_ids), num_ids);
+  return Renumber(labels, Rank(groups, num_ids, cloud, labels, "RelabelStable"), num_ids);
 }
 
 std::vector<ClusterInfo> SummarizeClusters(const PointCloud& cloud, const Labels& labels) {
@@ -186,18 +195,21 @@ std::vector<ClusterInfo> SummarizeClusters(const PointCloud& cloud, const Labels
                                   "RelabelStable)");
     }
   }
+  std::vector<Moments> moments(num_ids);
+  parallel::ParallelForEach(0, num_ids,
+                            [&](std::size_t id) { moments[id] = MomentsOf(groups.Of(id)); });
+  for (const Moments& m : moments) CheckFinite(m, cloud, labels, "SummarizeClusters");
   std::vector<ClusterInfo> infos(num_ids);
   // One task per cluster, each writing only its own entry: independent of the thread count.
-  parallel::ParallelForEach(0, num_ids, [&](std::size_t id) {
-    infos[id] = Summarize(groups.Of(id), id, MomentsOf(groups.Of(id)));
-  });
+  parallel::ParallelForEach(
+      0, num_ids, [&](std::size_t id) { infos[id] = Summarize(groups.Of(id), id, moments[id]); });
   return infos;
 }
 
 StableClusters RelabelAndSummarize(const PointCloud& cloud, const Labels& labels) {
   const ClusterPoints groups = GroupCheckedClusters(cloud, labels, "RelabelStable");
   const std::size_t num_ids = groups.offset.size() - 1;
-  const Ranking ranking = Rank(groups, num_ids);
+  const Ranking ranking = Rank(groups, num_ids, cloud, labels, "RelabelStable");
   StableClusters out;
   out.labels = Renumber(labels, ranking, num_ids);
   // The points of new id r are those of old id ranking.old_id[r], in the same (cloud) order,
