@@ -145,6 +145,18 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
                            -std::numeric_limits<float>::infinity());
     std::vector<float> negated_bottom(params.raised_radius_m > 0.0F ? top.size() : 0,
                                       -std::numeric_limits<float>::infinity());
+    // A scan's ground points come ring by ring, dozens in a row in one square: the extremes of
+    // each run of one square are kept in registers and written once (a maximum is exact in any
+    // order), not read back from the store of the point before.
+    std::size_t run_square = 0;  // square 0 is in the border, which no ground point is in
+    float run_top = -std::numeric_limits<float>::infinity();
+    float run_negated_bottom = -std::numeric_limits<float>::infinity();
+    const auto end_run = [&] {
+      top[run_square] = std::max(top[run_square], run_top);
+      if (!negated_bottom.empty()) {
+        negated_bottom[run_square] = std::max(negated_bottom[run_square], run_negated_bottom);
+      }
+    };
     for (std::size_t g = 0; g < ground.size(); ++g) {
       const Point3f& p = cloud.points[ground[g]];
       // A ground point lies at or above the map's low corner: the truncation is the floor.
@@ -153,9 +165,17 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
       };
       const std::size_t s = map_index(ground_square_of(0), ground_square_of(1));
       ground_square[g] = static_cast<std::uint32_t>(s);
-      top[s] = std::max(top[s], p.z());
-      if (!negated_bottom.empty()) negated_bottom[s] = std::max(negated_bottom[s], -p.z());
+      if (s != run_square) {
+        end_run();
+        run_square = s;
+        run_top = p.z();
+        run_negated_bottom = -p.z();
+      } else {
+        run_top = std::max(run_top, p.z());
+        run_negated_bottom = std::max(run_negated_bottom, -p.z());
+      }
     }
+    end_run();
     top3 = Dilate3x3(top, rows, stride);
     if (!negated_bottom.empty()) negated_bottom3 = Dilate3x3(negated_bottom, rows, stride);
   }
