@@ -29,7 +29,11 @@ function(lidarclust_add_layer layer)
   target_compile_features(${target} PUBLIC cxx_std_20)
   target_compile_options(${target} PRIVATE ${LIDARCLUST_WARNINGS})
   if(LIDARCLUST_NATIVE)
-    target_compile_options(${target} PRIVATE -march=native)
+    # PUBLIC: every target that includes the headers is compiled for the same CPU as the library.
+    # Eigen aligns fixed-size types such as Matrix4d to the widest vector the flags allow, so code
+    # built with and without -march=native disagrees on the layout of the structs holding them.
+    # -ffp-contract=off: no fused multiply-adds (the portable build has none).
+    target_compile_options(${target} PUBLIC -march=native -ffp-contract=off)
   endif()
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${layer})
