@@ -309,12 +309,14 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
   detail::NearestBuffer buffer(grid.PointCount());
   std::int64_t buffer_cell[3] = {0, 0, 0};
   int buffer_reach = 0;  // 0: nothing gathered yet
+  // A column's cells within reach in z are consecutive, and so are their points: one copy.
   const auto gather_column = [&](std::uint32_t k, std::int64_t cz, int reach) {
-    for (std::uint32_t c = grid.column_begin[k]; c < grid.column_begin[k + 1]; ++c) {
-      if (grid.cell_z[c] < cz - reach) continue;
-      if (grid.cell_z[c] > cz + reach) break;
-      buffer.Append(grid, grid.cell_begin[c], grid.cell_begin[c + 1]);
-    }
+    std::uint32_t c = grid.column_begin[k];
+    const std::uint32_t end = grid.column_begin[k + 1];
+    while (c < end && grid.cell_z[c] < cz - reach) ++c;
+    std::uint32_t last = c;
+    while (last < end && grid.cell_z[last] <= cz + reach) ++last;
+    if (last > c) buffer.Append(grid, grid.cell_begin[c], grid.cell_begin[last]);
   };
   const auto gather = [&](std::int64_t cx, std::int64_t cy, std::int64_t cz, int reach) {
     buffer.Clear();
