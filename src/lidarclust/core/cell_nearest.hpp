@@ -51,7 +51,12 @@ class NearestBuffer {
   void Clear() { size_ = 0; }
 
   /// Appends the sorted points begin .. end - 1 of `grid` (at most the capacity in all).
-  void Append(const CellGrid& grid, std::uint32_t begin, std::uint32_t end) {
+  // (GCC: a loop, not four calls to memcpy for a few points each.)
+#if defined(__GNUC__) && !defined(__clang__)
+  __attribute__((optimize("no-tree-loop-distribute-patterns")))
+#endif
+  void
+  Append(const CellGrid& grid, std::uint32_t begin, std::uint32_t end) {
     for (std::uint32_t j = begin; j < end; ++j, ++size_) {
       x_[size_] = grid.x[j];
       y_[size_] = grid.y[j];
