@@ -30,6 +30,14 @@ inline void ScanCellForNearest(const CellGrid& grid, std::uint32_t c, const Poin
   }
 }
 
+// GCC turns a short copy loop into a memcpy call per array (about five points per call here:
+// slower than the loop, measured); this keeps the loop. (Clang has no such option.)
+#if defined(__GNUC__) && !defined(__clang__)
+#define LIDARCLUST_COPY_AS_LOOP [[gnu::optimize("no-tree-loop-distribute-patterns")]]
+#else
+#define LIDARCLUST_COPY_AS_LOOP
+#endif
+
 /// The points of a few cells of a CellGrid side by side, for the nearest of them to each of many
 /// query points near those cells: the distances to every buffered point in one loop the
 /// compiler vectorises (the same float arithmetic as ScanCellForNearest), instead of a cell by
@@ -51,12 +59,8 @@ class NearestBuffer {
   void Clear() { size_ = 0; }
 
   /// Appends the sorted points begin .. end - 1 of `grid` (at most the capacity in all).
-  // (GCC: a loop, not four calls to memcpy for a few points each.)
-#if defined(__GNUC__) && !defined(__clang__)
-  __attribute__((optimize("no-tree-loop-distribute-patterns")))
-#endif
-  void
-  Append(const CellGrid& grid, std::uint32_t begin, std::uint32_t end) {
+  LIDARCLUST_COPY_AS_LOOP void Append(const CellGrid& grid, std::uint32_t begin,
+                                      std::uint32_t end) {
     for (std::uint32_t j = begin; j < end; ++j, ++size_) {
       x_[size_] = grid.x[j];
       y_[size_] = grid.y[j];
