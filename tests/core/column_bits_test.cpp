@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <random>
 #include <tuple>
+#include <vector>
 
 #include "lidarclust/core/point_cloud.hpp"
 #include "lidarclust/core/voxel_hash.hpp"
@@ -23,6 +24,20 @@ CellGrid RandomGrid(std::mt19937& rng, float span_x, float span_y, int points) {
   PointCloud cloud;
   for (int k = 0; k < points; ++k) cloud.points.emplace_back(ux(rng), uy(rng), uz(rng));
   return BuildCellGrid(cloud, AllIndices(cloud.size()), 0.5, "cell");
+}
+
+TEST(PopCount, CountsTheSetBits) {
+  // Against a bit-by-bit count, on the edges (none, all, single bits) and random words.
+  const auto by_bits = [](std::uint64_t v) {
+    int n = 0;
+    for (int b = 0; b < 64; ++b) n += static_cast<int>((v >> b) & 1U);
+    return n;
+  };
+  std::mt19937_64 rng(21);
+  std::vector<std::uint64_t> words = {0, ~std::uint64_t{0}, std::uint64_t{1} << 63, 1};
+  for (int i = 0; i < 1000; ++i) words.push_back(rng() & rng());  // sparse and dense words
+  for (const std::uint64_t w : words) ASSERT_EQ(detail::PopCount(w), by_bits(w)) << w;
+  static_assert(detail::PopCount(0xF0F0) == 8);
 }
 
 TEST(ColumnBits, RowsMatchFindColumn) {

@@ -12,6 +12,20 @@
 
 namespace lidarclust::detail {
 
+/// std::popcount, inline: on baseline x86-64 (no POPCNT instruction) std::popcount is a call
+/// into libgcc (0.8 % of the default pipeline's time in perf); this is the same count as the
+/// classic sum of bit fields, in a few instructions and no call.
+[[nodiscard]] constexpr int PopCount(std::uint64_t v) {
+#if defined(__POPCNT__)
+  return std::popcount(v);
+#else
+  v = v - ((v >> 1U) & 0x5555555555555555ULL);
+  v = (v & 0x3333333333333333ULL) + ((v >> 2U) & 0x3333333333333333ULL);
+  v = (v + (v >> 4U)) & 0x0F0F0F0F0F0F0F0FULL;
+  return static_cast<int>((v * 0x0101010101010101ULL) >> 56U);
+#endif
+}
+
 /// One bit per column of a grid (bit x * ny + y), with the number of set bits before each word:
 /// column ids follow (x, y) order, so the id of an occupied column is its rank.
 class ColumnBits {
@@ -34,7 +48,7 @@ class ColumnBits {
     std::uint32_t count = 0;
     for (std::size_t w = 0; w < words; ++w) {
       before_[w] = count;
-      count += static_cast<std::uint32_t>(std::popcount(words_[w]));
+      count += static_cast<std::uint32_t>(PopCount(words_[w]));
     }
   }
 
@@ -53,8 +67,8 @@ class ColumnBits {
     std::uint64_t mask = words_[w] >> s;
     if (s + count > 64U) mask |= words_[w + 1] << (64U - s);  // s > 0 here
     if (count < 64U) mask &= (std::uint64_t{1} << count) - 1U;
-    first_id = before_[w] + static_cast<std::uint32_t>(
-                                std::popcount(words_[w] & ((std::uint64_t{1} << s) - 1U)));
+    first_id = before_[w] +
+               static_cast<std::uint32_t>(PopCount(words_[w] & ((std::uint64_t{1} << s) - 1U)));
     return mask;
   }
 
