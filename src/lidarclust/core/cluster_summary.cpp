@@ -80,7 +80,8 @@ Moments MomentsOf(std::span<const Point3f> points) {
   // _mm_min_ps(p, low) keeping low on a tie as std::min(low, p) does (and likewise for the
   // maximum), so that a -0 and a +0 give the same bound as the scalar code.
   const auto load = [](const Point3f& p) {
-    const __m128 xy = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p.data())));
+    const __m128 xy = _mm_castsi128_ps(
+        _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p.data())));  // unaligned 8 bytes
     return _mm_movelh_ps(xy, _mm_set1_ps(p.z()));
   };
   __m128d sum_xy = _mm_setzero_pd();

@@ -91,7 +91,8 @@ void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
   };
   for (const Point3f& p : points) {
     // (x, y, 0, 0) from the point's first 8 bytes (a Point3f is three packed floats).
-    const __m128 xy = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p.data())));
+    const __m128 xy = _mm_castsi128_ps(
+        _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p.data())));  // unaligned 8 bytes
     const __m128 value =
         _mm_add_ps(_mm_shuffle_ps(xy, xy, _MM_SHUFFLE(0, 0, 1, 0)),
                    _mm_xor_ps(_mm_shuffle_ps(xy, xy, _MM_SHUFFLE(1, 1, 2, 2)), negate_lane_3));
