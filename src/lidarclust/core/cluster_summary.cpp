@@ -12,6 +12,7 @@
 
 #include "lidarclust/core/input_checks.hpp"
 #include "lidarclust/core/parallel.hpp"
+#include "lidarclust/core/sse_point.hpp"
 
 namespace lidarclust {
 namespace {
@@ -23,6 +24,7 @@ struct ClusterPoints {
   std::vector<std::size_t> offset;
   std::vector<Point3f> points;
 
+  [[nodiscard]] std::size_t NumIds() const { return offset.size() - 1; }
   [[nodiscard]] std::size_t Count(std::size_t id) const { return offset[id + 1] - offset[id]; }
   [[nodiscard]] std::span<const Point3f> Of(std::size_t id) const {
     return {points.data() + offset[id], Count(id)};
@@ -39,8 +41,7 @@ struct ClusterPoints {
 
 // Groups the points by label, checking as detail::CheckLabels does that the ids are below the
 // cloud size (in the counting pass). That the clustered points are finite is checked on their
-// moments (MomentsOf's sums: CheckFinite), which every caller computes anyway. The number of
-// ids is groups.offset.size() - 1.
+// moments (CheckedMoments), which every caller computes anyway.
 ClusterPoints GroupCheckedClusters(const PointCloud& cloud, const Labels& labels,
                                    std::string_view caller) {
   if (labels.size() != cloud.size()) RejectLabels(cloud, labels, caller);
@@ -80,9 +81,7 @@ Moments MomentsOf(std::span<const Point3f> points) {
   // _mm_min_ps(p, low) keeping low on a tie as std::min(low, p) does (and likewise for the
   // maximum), so that a -0 and a +0 give the same bound as the scalar code.
   const auto load = [](const Point3f& p) {
-    const __m128 xy = _mm_castsi128_ps(
-        _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p.data())));  // unaligned 8 bytes
-    return _mm_movelh_ps(xy, _mm_set1_ps(p.z()));
+    return _mm_movelh_ps(detail::LoadXy(p), _mm_set1_ps(p.z()));
   };
   __m128d sum_xy = _mm_setzero_pd();
   __m128d sum_z = _mm_setzero_pd();
@@ -109,53 +108,46 @@ Moments MomentsOf(std::span<const Point3f> points) {
   return m;
 }
 
-// Rejects the labels when a cluster's moments are not finite: the sums of finite floats in
-// double cannot overflow (at most 2^32 terms of at most 3.5e38), so a sum is finite exactly
-// when every point summed is.
-void CheckFinite(const Moments& m, const PointCloud& cloud, const Labels& labels,
-                 std::string_view caller) {
-  if (!m.centroid.allFinite()) RejectLabels(cloud, labels, caller);
-}
-
-// The stable order of the clusters: the old id of each new id, and the moments of each old id.
-struct Ranking {
-  std::vector<std::size_t> old_id;
-  std::vector<Moments> moments;
-};
-
-// (The labels and cloud only for CheckFinite's error, before any non-finite centroid is sorted.)
-Ranking Rank(const ClusterPoints& groups, std::size_t num_ids, const PointCloud& cloud,
-             const Labels& labels, std::string_view caller) {
-  struct Order {
-    std::size_t count;
-    Eigen::Vector3d centroid;
-    std::size_t old_id;
-  };
-  Ranking ranking;
-  ranking.moments.resize(num_ids);
-  std::vector<Order> order;
-  for (std::size_t id = 0; id < num_ids; ++id) {
-    if (groups.Count(id) == 0) continue;
-    ranking.moments[id] = MomentsOf(groups.Of(id));
-    CheckFinite(ranking.moments[id], cloud, labels, caller);
-    order.push_back({groups.Count(id), ranking.moments[id].centroid, id});
-  }
-  std::sort(order.begin(), order.end(), [](const Order& a, const Order& b) {
-    if (a.count != b.count) return a.count > b.count;
-    for (int axis = 0; axis < 3; ++axis) {
-      if (a.centroid[axis] != b.centroid[axis]) return a.centroid[axis] < b.centroid[axis];
-    }
-    return a.old_id < b.old_id;
+// The moments of every group with points (one task per group; empty groups keep the default),
+// rejecting the labels when one is not finite: the sums of finite floats in double cannot
+// overflow (at most 2^32 terms of at most 3.5e38), so a sum is finite exactly when every point
+// summed is. (Checked before any centroid is sorted or any hull fitted.)
+std::vector<Moments> CheckedMoments(const ClusterPoints& groups, const PointCloud& cloud,
+                                    const Labels& labels, std::string_view caller) {
+  std::vector<Moments> moments(groups.NumIds());
+  parallel::ParallelForEach(0, moments.size(), [&](std::size_t id) {
+    if (groups.Count(id) > 0) moments[id] = MomentsOf(groups.Of(id));
   });
-  ranking.old_id.reserve(order.size());
-  for (const Order& o : order) ranking.old_id.push_back(o.old_id);
-  return ranking;
+  for (const Moments& m : moments) {
+    if (!m.centroid.allFinite()) RejectLabels(cloud, labels, caller);
+  }
+  return moments;
 }
 
-Labels Renumber(const Labels& labels, const Ranking& ranking, std::size_t num_ids) {
+// The stable order of the clusters: the old id of each new id (by decreasing point count, then
+// increasing centroid, then old id).
+std::vector<std::size_t> StableOrder(const ClusterPoints& groups,
+                                     const std::vector<Moments>& moments) {
+  std::vector<std::size_t> old_id;
+  for (std::size_t id = 0; id < groups.NumIds(); ++id) {
+    if (groups.Count(id) > 0) old_id.push_back(id);
+  }
+  std::sort(old_id.begin(), old_id.end(), [&](std::size_t a, std::size_t b) {
+    if (groups.Count(a) != groups.Count(b)) return groups.Count(a) > groups.Count(b);
+    for (int axis = 0; axis < 3; ++axis) {
+      const double ca = moments[a].centroid[axis];
+      const double cb = moments[b].centroid[axis];
+      if (ca != cb) return ca < cb;
+    }
+    return a < b;
+  });
+  return old_id;
+}
+
+Labels Renumber(const Labels& labels, const std::vector<std::size_t>& old_id, std::size_t num_ids) {
   std::vector<std::int32_t> new_id(num_ids, kUnassigned);
-  for (std::size_t rank = 0; rank < ranking.old_id.size(); ++rank) {
-    new_id[ranking.old_id[rank]] = static_cast<std::int32_t>(rank);
+  for (std::size_t rank = 0; rank < old_id.size(); ++rank) {
+    new_id[old_id[rank]] = static_cast<std::int32_t>(rank);
   }
   Labels out(labels);
   for (auto& label : out) {
@@ -182,13 +174,13 @@ ClusterInfo Summarize(std::span<const Point3f> points, std::size_t id, const Mom
 
 Labels RelabelStable(const PointCloud& cloud, const Labels& labels) {
   const ClusterPoints groups = GroupCheckedClusters(cloud, labels, "RelabelStable");
-  const std::size_t num_ids = groups.offset.size() - 1;
-  return Renumber(labels, Rank(groups, num_ids, cloud, labels, "RelabelStable"), num_ids);
+  const std::vector<Moments> moments = CheckedMoments(groups, cloud, labels, "RelabelStable");
+  return Renumber(labels, StableOrder(groups, moments), groups.NumIds());
 }
 
 std::vector<ClusterInfo> SummarizeClusters(const PointCloud& cloud, const Labels& labels) {
   const ClusterPoints groups = GroupCheckedClusters(cloud, labels, "SummarizeClusters");
-  const std::size_t num_ids = groups.offset.size() - 1;
+  const std::size_t num_ids = groups.NumIds();
   for (std::size_t id = 0; id < num_ids; ++id) {
     if (groups.Count(id) == 0) {
       throw std::invalid_argument("SummarizeClusters: cluster id " + std::to_string(id) +
@@ -196,10 +188,7 @@ std::vector<ClusterInfo> SummarizeClusters(const PointCloud& cloud, const Labels
                                   "RelabelStable)");
     }
   }
-  std::vector<Moments> moments(num_ids);
-  parallel::ParallelForEach(0, num_ids,
-                            [&](std::size_t id) { moments[id] = MomentsOf(groups.Of(id)); });
-  for (const Moments& m : moments) CheckFinite(m, cloud, labels, "SummarizeClusters");
+  const std::vector<Moments> moments = CheckedMoments(groups, cloud, labels, "SummarizeClusters");
   std::vector<ClusterInfo> infos(num_ids);
   // One task per cluster, each writing only its own entry: independent of the thread count.
   parallel::ParallelForEach(
@@ -209,16 +198,15 @@ std::vector<ClusterInfo> SummarizeClusters(const PointCloud& cloud, const Labels
 
 StableClusters RelabelAndSummarize(const PointCloud& cloud, const Labels& labels) {
   const ClusterPoints groups = GroupCheckedClusters(cloud, labels, "RelabelStable");
-  const std::size_t num_ids = groups.offset.size() - 1;
-  const Ranking ranking = Rank(groups, num_ids, cloud, labels, "RelabelStable");
+  const std::vector<Moments> moments = CheckedMoments(groups, cloud, labels, "RelabelStable");
+  const std::vector<std::size_t> old_id = StableOrder(groups, moments);
   StableClusters out;
-  out.labels = Renumber(labels, ranking, num_ids);
-  // The points of new id r are those of old id ranking.old_id[r], in the same (cloud) order,
-  // so the centroids and boxes are those SummarizeClusters computes from out.labels.
-  out.clusters.resize(ranking.old_id.size());
+  out.labels = Renumber(labels, old_id, groups.NumIds());
+  // The points of new id r are those of old id old_id[r], in the same (cloud) order, so the
+  // centroids and boxes are those SummarizeClusters computes from out.labels.
+  out.clusters.resize(old_id.size());
   parallel::ParallelForEach(0, out.clusters.size(), [&](std::size_t id) {
-    const std::size_t group = ranking.old_id[id];
-    out.clusters[id] = Summarize(groups.Of(group), id, ranking.moments[group]);
+    out.clusters[id] = Summarize(groups.Of(old_id[id]), id, moments[old_id[id]]);
   });
   return out;
 }

@@ -189,15 +189,21 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
     if (!(t >= -1.0) || !(t < static_cast<double>(last + 1))) return -2;
     return t >= 0.0 ? static_cast<std::int64_t>(t) : -1;
   };
+  // A clustered point in square s is searched when it lies less than the radius above the
+  // highest ground point of the 3 x 3 squares around s (the slack covers the float rounding of
+  // the distance test below); its square is then marked.
+  const float height_limit = search_radius + kHeightSlackM;
+  const auto low_in_square = [&](const Point3f& q, std::size_t s) {
+    if (!(q.z() < top3[s] + height_limit)) return false;
+    has_clustered[s] = 1;
+    return true;
+  };
   const auto low_enough = [&](const Point3f& q) {
     if (!mapped) return true;
     const std::int64_t sx = near_square(q.x(), 0, mx);
     const std::int64_t sy = near_square(q.y(), 1, my);
     if (sx < -1 || sy < -1) return false;  // no ground square within one
-    // The slack covers the float rounding of the distance test below.
-    if (!(q.z() < top3[map_index(sx, sy)] + search_radius + kHeightSlackM)) return false;
-    has_clustered[map_index(sx, sy)] = 1;
-    return true;
+    return low_in_square(q, map_index(sx, sy));
   };
   // The low clustered points (in increasing index order, finite) with their bounds, for a grid
   // built without checking them again.
@@ -237,7 +243,6 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
       const __m128 truncated = _mm_cvtepi32_ps(_mm_cvttps_epi32(t));
       return _mm_sub_ps(truncated, _mm_and_ps(_mm_cmplt_ps(t, truncated), one));
     };
-    const float limit = search_radius + kHeightSlackM;
     alignas(16) std::int32_t square[4];
     for (; c + 4 <= clustered_count; c += 4) {
       const Point3f& q0 = cloud.points[clustered_buffer[c]];
@@ -260,12 +265,9 @@ void AttachGroundRemnants(const PointCloud& cloud, const GroundRemnantParams& pa
                                    _mm_andnot_si128(_mm_castps_si128(near), _mm_set1_epi32(-1))));
       const Point3f* lane[4] = {&q0, &q1, &q2, &q3};
       for (int l = 0; l < 4; ++l) {
-        if (square[l] < 0) continue;
-        const auto s = static_cast<std::size_t>(square[l]);
-        // The slack covers the float rounding of the distance test below.
-        if (!(lane[l]->z() < top3[s] + limit)) continue;
-        has_clustered[s] = 1;
-        keep(clustered_buffer[c + static_cast<std::size_t>(l)]);
+        if (square[l] >= 0 && low_in_square(*lane[l], static_cast<std::size_t>(square[l]))) {
+          keep(clustered_buffer[c + static_cast<std::size_t>(l)]);
+        }
       }
     }
   }

@@ -13,6 +13,8 @@
 
 #include <emmintrin.h>
 
+#include "lidarclust/core/sse_point.hpp"
+
 namespace lidarclust {
 namespace {
 
@@ -90,9 +92,7 @@ void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
     return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
   };
   for (const Point3f& p : points) {
-    // (x, y, 0, 0) from the point's first 8 bytes (a Point3f is three packed floats).
-    const __m128 xy = _mm_castsi128_ps(
-        _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p.data())));  // unaligned 8 bytes
+    const __m128 xy = detail::LoadXy(p);
     const __m128 value =
         _mm_add_ps(_mm_shuffle_ps(xy, xy, _MM_SHUFFLE(0, 0, 1, 0)),
                    _mm_xor_ps(_mm_shuffle_ps(xy, xy, _MM_SHUFFLE(1, 1, 2, 2)), negate_lane_3));
@@ -127,42 +127,29 @@ void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
     for (const Point3f& p : points) keys.push_back(PackKey(p));
     return;
   }
-  // Each edge as a half-plane normal . p > offset, with a margin above the rounding error of
-  // the test (a few ulps of its terms): a point within the margin is kept, which can only keep a
-  // non-vertex, never drop a vertex. Two products and a compare per edge.
+  // Each edge as a half-plane normal . p > offset (the normal: the edge turned +90 degrees),
+  // with a margin above the rounding error of the test (a few ulps of its terms): a point within
+  // the margin is kept, which can only keep a non-vertex, never drop a vertex. Tested two points
+  // at a time in SSE2 doubles (two products, a sum and a compare per edge, every edge: no branch
+  // per edge); an odd last point fills both lanes.
   const double reach = std::max({std::abs(corner[0].x()), std::abs(corner[4].x()),
                                  std::abs(corner[2].y()), std::abs(corner[6].y())});
-  std::array<Vec2, 8> normal;
-  std::array<double, 8> offset;
-  for (std::size_t k = 0; k < m; ++k) {
-    const Vec2 edge = vertex[k + 1 == m ? 0 : k + 1] - vertex[k];
-    normal[k] = Vec2(-edge.y(), edge.x());
-    const double margin =
-        16.0 * std::numeric_limits<double>::epsilon() * (normal[k].cwiseAbs().sum() * reach);
-    offset[k] = normal[k].dot(vertex[k]) + margin;
-  }
-  auto strictly_inside = [&](const Vec2& p) {
-    for (std::size_t k = 0; k < m; ++k) {
-      if (normal[k].x() * p.x() + normal[k].y() * p.y() <= offset[k]) return false;
-    }
-    return true;
-  };
-  // The same test for two points at once in SSE2 doubles (the same products, sum and compare
-  // as strictly_inside, so the same answers), every edge tested (no branch per edge).
   __m128d normal_x[8];  // (C arrays: std::array drops the vector type's attributes)
   __m128d normal_y[8];
   __m128d edge_offset[8];
   for (std::size_t k = 0; k < m; ++k) {
-    normal_x[k] = _mm_set1_pd(normal[k].x());
-    normal_y[k] = _mm_set1_pd(normal[k].y());
-    edge_offset[k] = _mm_set1_pd(offset[k]);
+    const Vec2 edge = vertex[k + 1 == m ? 0 : k + 1] - vertex[k];
+    const Vec2 normal(-edge.y(), edge.x());
+    const double margin =
+        16.0 * std::numeric_limits<double>::epsilon() * (normal.cwiseAbs().sum() * reach);
+    normal_x[k] = _mm_set1_pd(normal.x());
+    normal_y[k] = _mm_set1_pd(normal.y());
+    edge_offset[k] = _mm_set1_pd(normal.dot(vertex[k]) + margin);
   }
   const __m128d mean_x = _mm_set1_pd(mean.x());
   const __m128d mean_y = _mm_set1_pd(mean.y());
-  std::size_t i = 0;
-  for (; i + 2 <= points.size(); i += 2) {
-    const Point3f& p0 = points[i];
-    const Point3f& p1 = points[i + 1];
+  // Bit 0 (bit 1) set when p0 (p1) is not strictly inside.
+  const auto outside_bits = [&](const Point3f& p0, const Point3f& p1) {
     const __m128d x = _mm_sub_pd(_mm_set_pd(p1.x(), p0.x()), mean_x);
     const __m128d y = _mm_sub_pd(_mm_set_pd(p1.y(), p0.y()), mean_y);
     __m128d outside = _mm_setzero_pd();
@@ -170,11 +157,15 @@ void CandidateKeys(std::span<const Point3f> points, const Vec2& mean,
       const __m128d along = _mm_add_pd(_mm_mul_pd(normal_x[k], x), _mm_mul_pd(normal_y[k], y));
       outside = _mm_or_pd(outside, _mm_cmple_pd(along, edge_offset[k]));
     }
-    const int kept = _mm_movemask_pd(outside);
-    if ((kept & 1) != 0) keys.push_back(PackKey(p0));
-    if ((kept & 2) != 0) keys.push_back(PackKey(p1));
+    return _mm_movemask_pd(outside);
+  };
+  std::size_t i = 0;
+  for (; i + 2 <= points.size(); i += 2) {
+    const int bits = outside_bits(points[i], points[i + 1]);
+    if ((bits & 1) != 0) keys.push_back(PackKey(points[i]));
+    if ((bits & 2) != 0) keys.push_back(PackKey(points[i + 1]));
   }
-  if (i < points.size() && !strictly_inside(Centered(points[i], mean))) {
+  if (i < points.size() && (outside_bits(points[i], points[i]) & 1) != 0) {
     keys.push_back(PackKey(points[i]));
   }
 }

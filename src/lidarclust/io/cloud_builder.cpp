@@ -42,29 +42,26 @@ bool PackedXyz(const BinaryLayout& layout) {
          layout.z.offset == layout.x.offset + 8;
 }
 
-// The coordinates of packed records, and the float32 intensity of the same records when
-// `intensity` is given (a non-finite one read as 0), in one pass; returns whether every
-// coordinate is finite (x - x is exactly 0 for a finite x and NaN otherwise; a NaN stays in the
-// sum).
+// A float32 reflectance or intensity as the cloud keeps it: a non-finite value reads as 0.
+float FiniteOrZero(float v) { return std::isfinite(v) ? v : 0.0F; }
+
+// The coordinates of packed records, and the float32 intensity of the same records into
+// `intensity_out` when `intensity` is given, in one pass; returns whether every coordinate is
+// finite (x - x is exactly 0 for a finite x and NaN otherwise; a NaN stays in the sum).
 bool GatherPackedXyz(const char* base, const BinaryLayout& layout, std::size_t n, float* xyz,
                      const FieldRef* intensity, float* intensity_out) {
   const char* src = base + layout.x.offset;
+  const char* value = intensity != nullptr ? base + intensity->offset : nullptr;
   const std::size_t stride = layout.x.stride;
   float non_finite = 0.0F;
-  if (intensity == nullptr) {
-    for (std::size_t i = 0; i < n; ++i, src += stride, xyz += 3) {
-      std::memcpy(xyz, src, 12);
-      non_finite += (xyz[0] - xyz[0]) + (xyz[1] - xyz[1]) + (xyz[2] - xyz[2]);
-    }
-    return non_finite == 0.0F;
-  }
-  const char* value = base + intensity->offset;
-  for (std::size_t i = 0; i < n; ++i, src += stride, xyz += 3, value += stride) {
+  for (std::size_t i = 0; i < n; ++i, src += stride, xyz += 3) {
     std::memcpy(xyz, src, 12);
     non_finite += (xyz[0] - xyz[0]) + (xyz[1] - xyz[1]) + (xyz[2] - xyz[2]);
-    float v = 0.0F;
-    std::memcpy(&v, value, 4);
-    intensity_out[i] = v - v == 0.0F ? v : 0.0F;
+    if (value != nullptr) {
+      float v = 0.0F;
+      std::memcpy(&v, value + i * stride, 4);
+      intensity_out[i] = FiniteOrZero(v);
+    }
   }
   return non_finite == 0.0F;
 }
@@ -113,13 +110,14 @@ LoadedCloud DecodeBinaryPoints(std::string_view data, std::size_t n, const Binar
   out.cloud.points.resize(n);
   float* xyz = out.cloud.points.empty() ? nullptr : out.cloud.points.front().data();
   static_assert(sizeof(Point3f) == 3 * sizeof(float), "points are packed x, y, z floats");
+  // The intensity in the coordinates' pass when it is a float32 of the same packed records.
+  const bool packed = PackedXyz(layout);
+  const bool packed_intensity = packed && layout.intensity &&
+                                layout.intensity->type == ScalarType::kFloat32 &&
+                                layout.intensity->stride == layout.x.stride;
+  if (layout.intensity) out.cloud.intensity.resize(n);
   bool all_finite = false;
-  if (PackedXyz(layout)) {
-    // The intensity in the same pass when it is a float32 of the same records.
-    const bool packed_intensity = layout.intensity &&
-                                  layout.intensity->type == ScalarType::kFloat32 &&
-                                  layout.intensity->stride == layout.x.stride;
-    if (packed_intensity) out.cloud.intensity.resize(n);
+  if (packed) {
     all_finite =
         GatherPackedXyz(base, layout, n, xyz, packed_intensity ? &*layout.intensity : nullptr,
                         out.cloud.intensity.data());
@@ -128,10 +126,9 @@ LoadedCloud DecodeBinaryPoints(std::string_view data, std::size_t n, const Binar
     GatherFloats(base, layout.y, n, xyz + 1, 3);
     GatherFloats(base, layout.z, n, xyz + 2, 3);
   }
-  if (layout.intensity && out.cloud.intensity.empty()) {
-    out.cloud.intensity.resize(n);
+  if (layout.intensity && !packed_intensity) {
     GatherFloats(base, *layout.intensity, n, out.cloud.intensity.data(), 1);
-    for (float& v : out.cloud.intensity) v = std::isfinite(v) ? v : 0.0F;
+    for (float& v : out.cloud.intensity) v = FiniteOrZero(v);
   }
   if (layout.label) {
     out.labels.resize(n);
